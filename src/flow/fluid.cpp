@@ -13,6 +13,61 @@ namespace {
 
 constexpr const char *component_names[3] = {"u", "v", "w"};
 
+// The first owned value of a DMDA Vec (any dof) that fails `ok`, agreed on by every rank (the
+// lowest rank holding one reports): its grid index, component and value.
+struct BadValue {
+  bool found = false;
+  Index where{};
+  PetscInt component = 0;
+  PetscReal value = 0.0;
+};
+
+template <class Ok>
+PetscErrorCode find_bad_value(DM dm, Vec v, Ok ok, BadValue *bad) {
+  PetscInt dof;
+  Box owned;
+  const PetscScalar *const *const *const *a;
+  BadValue mine;
+  PetscFunctionBeginUser;
+  PetscCall(DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof,
+                        nullptr, nullptr, nullptr, nullptr, nullptr));
+  PetscCall(owned_box(dm, &owned));
+  PetscCall(DMDAVecGetArrayDOFRead(dm, v, &a));
+  for_each(owned, [&](const Index &p) {
+    for (PetscInt c = 0; c < dof && !mine.found; ++c) {
+      const PetscReal value = PetscRealPart(a[p[2]][p[1]][p[0]][c]);
+      if (!ok(value)) mine = BadValue{true, p, c, value};
+    }
+  });
+  PetscCall(DMDAVecRestoreArrayDOFRead(dm, v, &a));
+  MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(v));
+  PetscMPIInt rank, reporter;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  const PetscMPIInt candidate = mine.found ? rank : PETSC_MPI_INT_MAX;
+  PetscCallMPI(MPI_Allreduce(&candidate, &reporter, 1, MPI_INT, MPI_MIN, comm));
+  *bad = BadValue{};
+  if (reporter == PETSC_MPI_INT_MAX) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscReal buffer[5] = {(PetscReal)mine.where[0], (PetscReal)mine.where[1],
+                         (PetscReal)mine.where[2], (PetscReal)mine.component, mine.value};
+  PetscCallMPI(MPI_Bcast(buffer, 5, MPIU_REAL, reporter, comm));
+  *bad = BadValue{true, {(PetscInt)buffer[0], (PetscInt)buffer[1], (PetscInt)buffer[2]},
+                  (PetscInt)buffer[3], buffer[4]};
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The advective form: adds u_c (div u) to -div(u u_c) on each face, div u being the mean of
+// the two cells beside the face, which is exactly the divergence of the transport velocities
+// over the face's control volume in the flux loop of advection.hpp. So a uniform u_c stays
+// uniform whatever div u is, for every registered scheme.
+void add_advective_correction(const MomentumStencil &s, const View &div) {
+  for (int c = 0; c < 3; ++c) {
+    if (!s.active[c]) continue;
+    for_each(s.faces[c], [&](const Index &p) {
+      s.out[c](p) += s.u[c](p) * 0.5 * (div(p) + div(shifted(p, c, -1)));
+    });
+  }
+}
+
 }  // namespace
 
 Fluid::~Fluid() {
@@ -23,7 +78,8 @@ Fluid::~Fluid() {
     VecDestroy(&rhs_old_[c]);
   }
   for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_, &rho_local_,
-                 &mu_local_, &phi_local_})
+                 &mu_local_, &phi_local_, &eps_, &eps_old_, &eps_local_, &div_local_, &source_,
+                 &source_local_, &drag_, &drag_local_})
     VecDestroy(v);
   DMDestroy(&vector_dm_);
 }
@@ -95,16 +151,24 @@ PetscErrorCode Fluid::setup(const grid::Grid &grid) {
     if (grid.boundary(2 * c + 1).free_normal_velocity()) projection_faces_[c].hi[c] = owned.hi[c];
   }
   DM cell = grid.cell_dm();
-  for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_})
+  for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_, &eps_,
+                 &eps_old_, &drag_})
     PetscCall(DMCreateGlobalVector(cell, v));
-  for (Vec *v : {&rho_local_, &mu_local_, &phi_local_}) PetscCall(DMCreateLocalVector(cell, v));
+  for (Vec *v : {&rho_local_, &mu_local_, &phi_local_, &eps_local_, &div_local_, &drag_local_})
+    PetscCall(DMCreateLocalVector(cell, v));
   PetscCall(PetscObjectSetName(reinterpret_cast<PetscObject>(phi_), "pressure"));
   PetscCall(VecSet(rho_, rho0_));
   PetscCall(VecSet(mu_, mu0_));
   PetscCall(VecSet(nu_t_, 0.0));
   PetscCall(VecSet(phi_, 0.0));
+  PetscCall(VecSet(eps_, 1.0));
+  PetscCall(VecSet(eps_old_, 1.0));
+  PetscCall(VecSet(drag_, 0.0));
   for (int c = 0; c < 3; ++c) PetscCall(VecSet(u_[c], 0.0));
   PetscCall(DMDACreateCompatibleDMDA(cell, 3, &vector_dm_));
+  PetscCall(DMCreateGlobalVector(vector_dm_, &source_));
+  PetscCall(DMCreateLocalVector(vector_dm_, &source_local_));
+  PetscCall(VecSet(source_, 0.0));
   PetscCall(pressure_.setup(grid));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -154,9 +218,65 @@ PetscErrorCode Fluid::initialize() {
   PetscCall(VecCopy(mu_, mu_eff_));  // the eddy viscosity joins at the first step
   PetscCall(grid_->set_boundary_faces(u_));
   // A unit "time step" turns the projection into the plain Helmholtz-Hodge projection.
-  PetscCall(project(1.0));
+  PetscCall(project(1.0, false));
   PetscCall(VecSet(phi_, 0.0));  // the projection potential of the initial field is no pressure
   PetscCall(update_diagnostics(0.0));
+  initialized_ = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::set_fluid_fraction(Vec eps) {
+  BadValue bad;
+  PetscFunctionBeginUser;
+  PetscCall(find_bad_value(grid_->cell_dm(), eps, [](PetscReal e) { return e > 0 && e <= 1; },
+                           &bad));
+  PetscCheck(!bad.found, grid_->comm(), PETSC_ERR_USER_INPUT,
+             "Fluid::set_fluid_fraction: the fluid fraction must lie in (0, 1], but cell (%" PetscInt_FMT
+             ", %" PetscInt_FMT ", %" PetscInt_FMT ") at (%g, %g, %g) m has %g. A cell with no fluid "
+             "cannot carry the volume-averaged equations: cap the solid fraction (for example at "
+             "random close packing, 0.64) or smooth it over more cells (-coupling_smoothing_length).",
+             bad.where[0], bad.where[1], bad.where[2], (double)grid_->cell_centre(0, bad.where[0]),
+             (double)grid_->cell_centre(1, bad.where[1]),
+             (double)grid_->cell_centre(2, bad.where[2]), (double)bad.value);
+  PetscCall(VecCopy(eps, eps_));
+  if (!initialized_) PetscCall(VecCopy(eps, eps_old_));
+  PetscReal lowest, lowest_old;
+  PetscCall(VecMin(eps_, nullptr, &lowest));
+  PetscCall(VecMin(eps_old_, nullptr, &lowest_old));
+  porous_ = lowest < 1 || lowest_old < 1;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::set_momentum_exchange(Vec source, Vec coefficient) {
+  BadValue bad;
+  PetscFunctionBeginUser;
+  has_source_ = source != nullptr;
+  if (source) {
+    PetscCall(find_bad_value(vector_dm_, source, [](PetscReal s) { return std::isfinite(s); },
+                             &bad));
+    PetscCheck(!bad.found, grid_->comm(), PETSC_ERR_USER_INPUT,
+               "Fluid::set_momentum_exchange: the momentum source S is not finite (%g) in "
+               "component %" PetscInt_FMT " of cell (%" PetscInt_FMT ", %" PetscInt_FMT ", %" PetscInt_FMT
+               "); check the drag on the particles there.",
+               (double)bad.value, bad.component, bad.where[0], bad.where[1], bad.where[2]);
+    PetscCall(VecCopy(source, source_));
+  } else {
+    PetscCall(VecSet(source_, 0.0));
+  }
+  has_drag_ = false;
+  if (coefficient) {
+    PetscCall(find_bad_value(grid_->cell_dm(), coefficient,
+                             [](PetscReal k) { return std::isfinite(k) && k >= 0; }, &bad));
+    PetscCheck(!bad.found, grid_->comm(), PETSC_ERR_USER_INPUT,
+               "Fluid::set_momentum_exchange: the drag coefficient K must be finite and >= 0 "
+               "(kg m^-3 s^-1), but cell (%" PetscInt_FMT ", %" PetscInt_FMT ", %" PetscInt_FMT
+               ") has %g.",
+               bad.where[0], bad.where[1], bad.where[2], (double)bad.value);
+    PetscCall(VecCopy(coefficient, drag_));
+    PetscReal largest;
+    PetscCall(VecMax(drag_, nullptr, &largest));
+    has_drag_ = largest > 0;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -222,10 +342,20 @@ PetscErrorCode Fluid::compute_rhs() {
   }
   PetscCall(grid_->scalar_to_local(mu_eff_, mu_local_, grid::ScalarBc::zero_gradient));
   PetscCall(grid_->scalar_to_local(rho_, rho_local_, grid::ScalarBc::zero_gradient));
+  if (porous_) {
+    PetscCall(divergence(u_local_, false, 0.0, div_));
+    PetscCall(grid_->scalar_to_local(div_, div_local_, grid::ScalarBc::zero_gradient));
+  }
   for (int c = 0; c < 3; ++c) PetscCall(VecSet(rhs_[c], 0.0));
   PetscCall(get_stencil(u_local_, rhs_, &s));
   PetscCall(PetscLogEventBegin(advect_event_, 0, 0, 0, 0));
   advection_->add_momentum_advection(s);
+  if (porous_) {
+    View div;
+    PetscCall(DMDAVecGetArrayRead(cell, div_local_, &div.a));
+    add_advective_correction(s, div);
+    PetscCall(DMDAVecRestoreArrayRead(cell, div_local_, &div.a));
+  }
   PetscCall(PetscLogEventEnd(advect_event_, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(viscous_event_, 0, 0, 0, 0));
   PetscCall(DMDAVecGetArrayRead(cell, mu_local_, &mu.a));
@@ -238,12 +368,45 @@ PetscErrorCode Fluid::compute_rhs() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Fluid::step(PetscReal dt) {
+PetscErrorCode Fluid::face_coefficients(PetscReal dt, bool implicit_drag, FaceCoefficients *f) {
+  DM cell = grid_->cell_dm();
   PetscFunctionBeginUser;
-  PetscCall(compute_rhs());
+  PetscCall(grid_->scalar_to_local(rho_, rho_local_, grid::ScalarBc::zero_gradient));
+  PetscCall(grid_->scalar_to_local(eps_, eps_local_, grid::ScalarBc::zero_gradient));
+  PetscCall(DMDAVecGetArrayRead(cell, rho_local_, &f->rho.a));
+  PetscCall(DMDAVecGetArrayRead(cell, eps_local_, &f->eps.a));
+  f->drag.a = nullptr;
+  if (implicit_drag && has_drag_) {
+    PetscCall(grid_->scalar_to_local(drag_, drag_local_, grid::ScalarBc::zero_gradient));
+    PetscCall(DMDAVecGetArrayRead(cell, drag_local_, &f->drag.a));
+  }
+  f->dt = dt;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::restore_face_coefficients(FaceCoefficients *f) {
+  DM cell = grid_->cell_dm();
+  PetscFunctionBeginUser;
+  if (f->drag.a) PetscCall(DMDAVecRestoreArrayRead(cell, drag_local_, &f->drag.a));
+  PetscCall(DMDAVecRestoreArrayRead(cell, eps_local_, &f->eps.a));
+  PetscCall(DMDAVecRestoreArrayRead(cell, rho_local_, &f->rho.a));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::predict(PetscReal dt) {
+  const bool exchange = has_source_ || has_drag_;
+  FaceCoefficients face;
+  const PetscScalar *const *const *const *S = nullptr;
+  PetscFunctionBeginUser;
   // Adams-Bashforth 2 with variable step; Euler on the first step.
   const PetscReal w = step_ > 0 ? dt / dt_prev_ : 0.0;
   const PetscReal a = 1.0 + 0.5 * w, b = -0.5 * w;
+  if (exchange) {
+    PetscCall(face_coefficients(dt, true, &face));
+    PetscCall(DMGlobalToLocalBegin(vector_dm_, source_, INSERT_VALUES, source_local_));
+    PetscCall(DMGlobalToLocalEnd(vector_dm_, source_, INSERT_VALUES, source_local_));
+    PetscCall(DMDAVecGetArrayDOFRead(vector_dm_, source_local_, &S));
+  }
   for (int c = 0; c < 3; ++c) {
     if (!active_[c]) continue;
     View u, f, f_old;
@@ -252,16 +415,37 @@ PetscErrorCode Fluid::step(PetscReal dt) {
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), rhs_old_[c], &f_old.a));
     const PetscReal g = gravity_[c];
     for_each(predictor_faces_[c], [&](const Index &p) {
-      u(p) += dt * (a * f(p) + b * f_old(p) + g);
+      const PetscReal rate = a * f(p) + b * f_old(p) + g;
+      if (!exchange) {
+        u(p) += dt * rate;
+        return;
+      }
+      // eps_f rho_f (u* - u^n) / dt = eps_f rho_f rate + S_f + K_f (u^n - u*).
+      const Index m = shifted(p, c, -1);
+      const PetscReal mass = face.mean(face.eps, p, c) * face.mean(face.rho, p, c);
+      const PetscReal source = 0.5 * (S[p[2]][p[1]][p[0]][c] + S[m[2]][m[1]][m[0]][c]);
+      const PetscReal drag = face.drag.a ? face.mean(face.drag, p, c) : 0.0;
+      u(p) = (mass * (u(p) + dt * rate) + dt * (source + drag * u(p))) / (mass + dt * drag);
     });
     PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), rhs_old_[c], &f_old.a));
     PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), rhs_[c], &f.a));
     PetscCall(DMDAVecRestoreArray(grid_->face_dm(c), u_[c], &u.a));
     std::swap(rhs_[c], rhs_old_[c]);
   }
+  if (exchange) {
+    PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, source_local_, &S));
+    PetscCall(restore_face_coefficients(&face));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::step(PetscReal dt) {
+  PetscFunctionBeginUser;
+  PetscCall(compute_rhs());
+  PetscCall(predict(dt));
   PetscCall(grid_->set_boundary_faces(u_));
   ++step_;
-  PetscCall(project(dt));
+  PetscCall(project(dt, true));
   dt_prev_ = dt;
   if (step_ == debug_nan_step_) {
     PetscMPIInt rank;
@@ -275,56 +459,77 @@ PetscErrorCode Fluid::step(PetscReal dt) {
   }
   PetscCall(check_finite());
   PetscCall(update_diagnostics(dt));
+  if (porous_) {  // eps^{n+1} becomes eps^n of the next step
+    PetscReal lowest;
+    PetscCall(VecCopy(eps_, eps_old_));
+    PetscCall(VecMin(eps_, nullptr, &lowest));
+    porous_ = lowest < 1;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Fluid::divergence(const grid::Velocity &local, Vec out) const {
+PetscErrorCode Fluid::divergence(const grid::Velocity &local, bool volume_averaged,
+                                 PetscReal dt, Vec out) const {
   std::array<View, 3> u;
-  View div;
+  View div, eps, eps_old;
   Box cells;
   PetscFunctionBeginUser;
-  PetscCall(owned_box(grid_->cell_dm(), &cells));
+  DM cell = grid_->cell_dm();
+  PetscCall(owned_box(cell, &cells));
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), local[c], &u[c].a));
-  PetscCall(DMDAVecGetArray(grid_->cell_dm(), out, &div.a));
+  if (volume_averaged) {
+    PetscCall(grid_->scalar_to_local(eps_, eps_local_, grid::ScalarBc::zero_gradient));
+    PetscCall(DMDAVecGetArrayRead(cell, eps_local_, &eps.a));
+    PetscCall(DMDAVecGetArrayRead(cell, eps_old_, &eps_old.a));
+  }
+  PetscCall(DMDAVecGetArray(cell, out, &div.a));
+  // The volume flux eps_f u through face p of component d.
+  auto flux = [&](int d, const Index &p) {
+    return volume_averaged ? 0.5 * (eps(p) + eps(shifted(p, d, -1))) * u[d](p) : u[d](p);
+  };
   for_each(cells, [&](const Index &q) {
     PetscReal sum = 0.0;
     for (int d = 0; d < 3; ++d)
-      if (active_[d]) sum += (u[d](shifted(q, d, 1)) - u[d](q)) / grid_->spacing()[d];
+      if (active_[d]) sum += (flux(d, shifted(q, d, 1)) - flux(d, q)) / grid_->spacing()[d];
+    if (volume_averaged && dt > 0) sum += (eps(q) - eps_old(q)) / dt;
     div(q) = sum;
   });
-  PetscCall(DMDAVecRestoreArray(grid_->cell_dm(), out, &div.a));
+  PetscCall(DMDAVecRestoreArray(cell, out, &div.a));
+  if (volume_averaged) {
+    PetscCall(DMDAVecRestoreArrayRead(cell, eps_old_, &eps_old.a));
+    PetscCall(DMDAVecRestoreArrayRead(cell, eps_local_, &eps.a));
+  }
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), local[c], &u[c].a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Fluid::project(PetscReal dt) {
-  View phi, rho;
+PetscErrorCode Fluid::project(PetscReal dt, bool implicit_drag) {
+  View phi;
+  FaceCoefficients face;
   PetscFunctionBeginUser;
-  PetscCall(pressure_.update_density(rho_));
+  PetscCall(pressure_.update({rho_, eps_, implicit_drag && has_drag_ ? drag_ : nullptr, dt}));
   PetscCall(grid_->velocity_to_local(u_, u_local_));
-  PetscCall(divergence(u_local_, poisson_rhs_));
+  PetscCall(divergence(u_local_, porous_, dt, poisson_rhs_));
   PetscCall(VecScale(poisson_rhs_, -1.0 / dt));
   PetscCall(pressure_.solve(poisson_rhs_, phi_, step_));
   PetscCall(PetscLogEventBegin(project_event_, 0, 0, 0, 0));
   PetscCall(grid_->scalar_to_local(phi_, phi_local_, grid::ScalarBc::pressure));
-  PetscCall(grid_->scalar_to_local(rho_, rho_local_, grid::ScalarBc::zero_gradient));
+  PetscCall(face_coefficients(dt, implicit_drag, &face));
   PetscCall(DMDAVecGetArrayRead(grid_->cell_dm(), phi_local_, &phi.a));
-  PetscCall(DMDAVecGetArrayRead(grid_->cell_dm(), rho_local_, &rho.a));
   for (int c = 0; c < 3; ++c) {
     if (!active_[c]) continue;
     View u;
     const PetscReal h = grid_->spacing()[c];
     PetscCall(DMDAVecGetArray(grid_->face_dm(c), u_[c], &u.a));
     for_each(projection_faces_[c], [&](const Index &p) {
-      const Index m = shifted(p, c, -1);
-      u(p) -= dt * 2.0 / (rho(p) + rho(m)) * (phi(p) - phi(m)) / h;
+      u(p) -= dt / face.effective_density(p, c) * (phi(p) - phi(shifted(p, c, -1))) / h;
     });
     PetscCall(DMDAVecRestoreArray(grid_->face_dm(c), u_[c], &u.a));
   }
-  PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), rho_local_, &rho.a));
   PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), phi_local_, &phi.a));
+  PetscCall(restore_face_coefficients(&face));
   PetscCall(PetscLogEventEnd(project_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -351,12 +556,12 @@ PetscErrorCode Fluid::cell_velocity(Vec out) const {
 
 PetscErrorCode Fluid::update_diagnostics(PetscReal dt) {
   std::array<View, 3> u;
-  View rho;
+  View rho, eps;
   Box cells;
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(diagnostics_event_, 0, 0, 0, 0));
   PetscCall(grid_->velocity_to_local(u_, u_local_));
-  PetscCall(divergence(u_local_, div_));
+  PetscCall(divergence(u_local_, porous_, dt, div_));
   PetscCall(VecNorm(div_, NORM_INFINITY, &divergence_max_));
   PetscReal rate = 0.0;
   for (int c = 0; c < 3; ++c) {
@@ -370,6 +575,7 @@ PetscErrorCode Fluid::update_diagnostics(PetscReal dt) {
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), u_local_[c], &u[c].a));
   PetscCall(DMDAVecGetArrayRead(grid_->cell_dm(), rho_, &rho.a));
+  PetscCall(DMDAVecGetArrayRead(grid_->cell_dm(), eps_, &eps.a));
   PetscReal energy = 0.0;
   for_each(cells, [&](const Index &q) {
     PetscReal speed2 = 0.0;
@@ -377,8 +583,9 @@ PetscErrorCode Fluid::update_diagnostics(PetscReal dt) {
       const PetscReal uc = 0.5 * (u[c](q) + u[c](shifted(q, c, 1)));
       speed2 += uc * uc;
     }
-    energy += 0.5 * rho(q) * speed2;
+    energy += 0.5 * rho(q) * speed2 * eps(q);
   });
+  PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), eps_, &eps.a));
   PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), rho_, &rho.a));
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), u_local_[c], &u[c].a));
@@ -389,43 +596,24 @@ PetscErrorCode Fluid::update_diagnostics(PetscReal dt) {
 }
 
 PetscErrorCode Fluid::check_finite() const {
-  // The first non-finite value, as (field, global index), found by a MIN reduction.
-  struct Bad {
-    PetscInt field, i, j, k;
-  };
-  Bad bad{4, 0, 0, 0};
   PetscFunctionBeginUser;
-  for (int f = 0; f < 4 && bad.field == 4; ++f) {
+  for (int f = 0; f < 4; ++f) {
     DM dm = f < 3 ? grid_->face_dm(f) : grid_->cell_dm();
-    Vec vec = f < 3 ? u_[f] : phi_;
-    View a;
-    Box owned;
-    PetscCall(owned_box(dm, &owned));
-    PetscCall(DMDAVecGetArrayRead(dm, vec, &a.a));
-    for_each(owned, [&](const Index &p) {
-      if (bad.field == 4 && !std::isfinite(PetscRealPart(a(p)))) bad = Bad{f, p[0], p[1], p[2]};
-    });
-    PetscCall(DMDAVecRestoreArrayRead(dm, vec, &a.a));
+    BadValue bad;
+    PetscCall(find_bad_value(dm, f < 3 ? u_[f] : phi_,
+                             [](PetscReal v) { return std::isfinite(v); }, &bad));
+    if (!bad.found) continue;
+    grid::Vec3 x;
+    for (int d = 0; d < 3; ++d)
+      x[d] = d == f ? grid_->face_position(d, bad.where[d]) : grid_->cell_centre(d, bad.where[d]);
+    SETERRQ(grid_->comm(), PETSC_ERR_FP,
+            "At step %" PetscInt_FMT " the field %s became non-finite (NaN or Inf) at index (%" PetscInt_FMT
+            ", %" PetscInt_FMT ", %" PetscInt_FMT ") = (%g, %g, %g) m. The run is stopped; lower -cfl "
+            "or -dt_max, or check the boundary conditions there.",
+            step_, f < 3 ? component_names[f] : "pressure", bad.where[0], bad.where[1],
+            bad.where[2], (double)x[0], (double)x[1], (double)x[2]);
   }
-  PetscInt first = bad.field;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPIU_INT, MPI_MIN, grid_->comm()));
-  if (first == 4) PetscFunctionReturn(PETSC_SUCCESS);
-  // The lowest rank holding a bad value of that field reports where.
-  PetscMPIInt rank, reporter;
-  PetscCallMPI(MPI_Comm_rank(grid_->comm(), &rank));
-  PetscMPIInt candidate = bad.field == first ? rank : PETSC_MPI_INT_MAX;
-  PetscCallMPI(MPI_Allreduce(&candidate, &reporter, 1, MPI_INT, MPI_MIN, grid_->comm()));
-  PetscInt where[3] = {bad.i, bad.j, bad.k};
-  PetscCallMPI(MPI_Bcast(where, 3, MPIU_INT, reporter, grid_->comm()));
-  grid::Vec3 x;
-  for (int d = 0; d < 3; ++d)
-    x[d] = d == first ? grid_->face_position(d, where[d]) : grid_->cell_centre(d, where[d]);
-  const char *field = first < 3 ? component_names[first] : "pressure";
-  SETERRQ(grid_->comm(), PETSC_ERR_FP,
-          "At step %" PetscInt_FMT " the field %s became non-finite (NaN or Inf) at index (%" PetscInt_FMT
-          ", %" PetscInt_FMT ", %" PetscInt_FMT ") = (%g, %g, %g) m. The run is stopped; lower -cfl "
-          "or -dt_max, or check the boundary conditions there.",
-          step_, field, where[0], where[1], where[2], (double)x[0], (double)x[1], (double)x[2]);
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 }  // namespace talus::flow

@@ -1,8 +1,6 @@
 // Pressure Poisson matrix and KSP (see include/talus/flow/pressure.hpp).
 #include "talus/flow/pressure.hpp"
 
-#include <vector>
-
 // PetscObjectStateGet (the density change detection) is declared only here in PETSc 3.18.
 #include <petsc/private/petscimpl.h>
 
@@ -60,34 +58,58 @@ PetscErrorCode PressureSolver::setup(const grid::Grid &grid) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode PressureSolver::update_density(Vec rho) {
-  PetscObjectState state;
-  PetscObjectId id;
+PetscErrorCode PressureSolver::stamp(Vec v, Stamp *s) {
   PetscFunctionBeginUser;
-  PetscCall(PetscObjectStateGet(reinterpret_cast<PetscObject>(rho), &state));
-  PetscCall(PetscObjectGetId(reinterpret_cast<PetscObject>(rho), &id));
-  if (state == rho_state_ && id == rho_id_) PetscFunctionReturn(PETSC_SUCCESS);
+  *s = Stamp{};
+  if (v) {
+    PetscCall(PetscObjectGetId(reinterpret_cast<PetscObject>(v), &s->id));
+    PetscCall(PetscObjectStateGet(reinterpret_cast<PetscObject>(v), &s->state));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode PressureSolver::update(const PoissonCoefficients &coefficients) {
+  Stamp rho, eps, drag;
+  PetscFunctionBeginUser;
+  PetscCall(stamp(coefficients.rho, &rho));
+  PetscCall(stamp(coefficients.eps, &eps));
+  PetscCall(stamp(coefficients.drag, &drag));
+  const PetscReal drag_dt = coefficients.drag ? coefficients.dt : 0.0;
+  if (rho == rho_stamp_ && eps == eps_stamp_ && drag == drag_stamp_ && drag_dt == drag_dt_)
+    PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscLogEventBegin(setup_event_, 0, 0, 0, 0));
-  PetscCall(assemble(rho));
+  PetscCall(assemble(coefficients));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
   PetscCall(KSPSetUp(ksp_));
   PetscCall(PetscLogEventEnd(setup_event_, 0, 0, 0, 0));
-  rho_state_ = state;
-  rho_id_ = id;
+  rho_stamp_ = rho;
+  eps_stamp_ = eps;
+  drag_stamp_ = drag;
+  drag_dt_ = drag_dt;
   ++rebuilds_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode PressureSolver::assemble(Vec rho) {
+PetscErrorCode PressureSolver::assemble(const PoissonCoefficients &coefficients) {
   const grid::Grid &g = *grid_;
-  Vec rho_local;
-  View r;
+  DM cell = g.cell_dm();
+  Vec rho_local, eps_local, drag_local = nullptr;
+  FaceCoefficients face;
   Box cells;
   PetscFunctionBeginUser;
-  PetscCall(DMGetLocalVector(g.cell_dm(), &rho_local));
-  PetscCall(g.scalar_to_local(rho, rho_local, grid::ScalarBc::zero_gradient));
-  PetscCall(DMDAVecGetArrayRead(g.cell_dm(), rho_local, &r.a));
-  PetscCall(owned_box(g.cell_dm(), &cells));
+  PetscCall(DMGetLocalVector(cell, &rho_local));
+  PetscCall(DMGetLocalVector(cell, &eps_local));
+  PetscCall(g.scalar_to_local(coefficients.rho, rho_local, grid::ScalarBc::zero_gradient));
+  PetscCall(g.scalar_to_local(coefficients.eps, eps_local, grid::ScalarBc::zero_gradient));
+  PetscCall(DMDAVecGetArrayRead(cell, rho_local, &face.rho.a));
+  PetscCall(DMDAVecGetArrayRead(cell, eps_local, &face.eps.a));
+  if (coefficients.drag) {
+    PetscCall(DMGetLocalVector(cell, &drag_local));
+    PetscCall(g.scalar_to_local(coefficients.drag, drag_local, grid::ScalarBc::zero_gradient));
+    PetscCall(DMDAVecGetArrayRead(cell, drag_local, &face.drag.a));
+  }
+  face.dt = coefficients.dt;
+  PetscCall(owned_box(cell, &cells));
   PetscCall(MatZeroEntries(A_));
   PetscErrorCode ierr = PETSC_SUCCESS;
   for_each(cells, [&](const Index &q) {
@@ -104,13 +126,14 @@ PetscErrorCode PressureSolver::assemble(Vec rho) {
       const PetscReal h2 = g.spacing()[d] * g.spacing()[d];
       for (int s = -1; s <= 1; s += 2) {
         const Index nb = shifted(q, d, s);
+        // The face between q and nb; outside a non-periodic side its ghost cell repeats q.
+        const PetscReal beta = face.mobility(s > 0 ? nb : q, d) / h2;
         const bool outside = !g.periodic(d) && (nb[d] < 0 || nb[d] >= g.cells()[d]);
         if (outside) {
           // Dirichlet phi = 0 on the face: ghost -phi_q over half a cell.
-          if (g.boundary(2 * d + (s > 0)).fixes_pressure()) values[0] += 2.0 / (r(q) * h2);
+          if (g.boundary(2 * d + (s > 0)).fixes_pressure()) values[0] += 2.0 * beta;
           continue;
         }
-        const PetscReal beta = 2.0 / (r(q) + r(nb)) / h2;
         values[0] += beta;
         cols[n].i = nb[0];
         cols[n].j = nb[1];
@@ -122,8 +145,14 @@ PetscErrorCode PressureSolver::assemble(Vec rho) {
     if (!ierr) ierr = MatSetValuesStencil(A_, 1, &row, n, cols, values, ADD_VALUES);
   });
   PetscCall(ierr);
-  PetscCall(DMDAVecRestoreArrayRead(g.cell_dm(), rho_local, &r.a));
-  PetscCall(DMRestoreLocalVector(g.cell_dm(), &rho_local));
+  if (drag_local) {
+    PetscCall(DMDAVecRestoreArrayRead(cell, drag_local, &face.drag.a));
+    PetscCall(DMRestoreLocalVector(cell, &drag_local));
+  }
+  PetscCall(DMDAVecRestoreArrayRead(cell, eps_local, &face.eps.a));
+  PetscCall(DMDAVecRestoreArrayRead(cell, rho_local, &face.rho.a));
+  PetscCall(DMRestoreLocalVector(cell, &eps_local));
+  PetscCall(DMRestoreLocalVector(cell, &rho_local));
   PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -193,13 +193,15 @@ PetscErrorCode run_one(MPI_Comm comm, const BenchOptions &o, PetscInt n,
   {
     talus::grid::Grid grid;
     talus::flow::PressureSolver pressure;
-    Vec rho, b, phi;
+    Vec rho, eps, b, phi;
     PetscRandom random;
     PetscCall(grid.setup(comm));
     PetscCall(pressure.setup(grid));
     PetscCall(DMCreateGlobalVector(grid.cell_dm(), &rho));
     PetscCall(VecDuplicate(rho, &b));
     PetscCall(VecDuplicate(rho, &phi));
+    PetscCall(VecDuplicate(rho, &eps));
+    PetscCall(VecSet(eps, 1.0));
     PetscCall(PetscRandomCreate(comm, &random));
     PetscCall(PetscRandomSetSeed(random, 20261213));
     PetscCall(PetscRandomSeed(random));
@@ -209,14 +211,14 @@ PetscErrorCode run_one(MPI_Comm comm, const BenchOptions &o, PetscInt n,
 
     PetscCall(set_density(grid, ratio, rho));
     double t0 = now(comm), c0 = cpu_seconds();
-    PetscCall(pressure.update_density(rho));
+    PetscCall(pressure.update({rho, eps}));
     result->setup_cpu = max_over_ranks(comm, cpu_seconds() - c0);
     result->setup = now(comm) - t0;
     // A changed density (same values, new state) rebuilds as a moving interface
     // would.
     PetscCall(set_density(grid, ratio, rho));
     t0 = now(comm);
-    PetscCall(pressure.update_density(rho));
+    PetscCall(pressure.update({rho, eps}));
     result->resetup = now(comm) - t0;
 
     result->solve = result->solve_cpu = 1e30;
@@ -233,6 +235,7 @@ PetscErrorCode run_one(MPI_Comm comm, const BenchOptions &o, PetscInt n,
     PetscCall(VecDestroy(&phi));
     PetscCall(VecDestroy(&b));
     PetscCall(VecDestroy(&rho));
+    PetscCall(VecDestroy(&eps));
   }
   PetscCall(PetscOptionsPop());
   PetscCall(PetscOptionsDestroy(&db));

@@ -3,31 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <initializer_list>
-#include <utility>
 #include <vector>
 
+#include "flow_test_support.hpp"
 #include "talus/flow/advection.hpp"
 #include "talus/grid/grid.hpp"
 #include "talus/turbulence/model.hpp"
 
 namespace {
 
-// Sets options for the lifetime of the object.
-class ScopedOptions {
- public:
-  ScopedOptions(std::initializer_list<std::pair<const char *, const char *>> options)
-      : options_(options) {
-    for (const auto &[name, value] : options_) PetscOptionsSetValue(nullptr, name, value);
-  }
-  ~ScopedOptions() {
-    for (const auto &[name, value] : options_) PetscOptionsClearValue(nullptr, name);
-  }
-
- private:
-  std::vector<std::pair<const char *, const char *>> options_;
-};
-
+using talus::test::ScopedOptions;
 using talus::flow::Index;
 using talus::flow::View;
 

@@ -1,21 +1,45 @@
 // Incompressible variable-density flow on the staggered grid: a second-order projection
-// (fractional-step) method.
+// (fractional-step) method, volume-averaged for unresolved CFD-DEM coupling.
 //
-// One step from u^n (divergence free) to u^{n+1}, with F = -div(u u) + (1/rho) div(tau):
-//   u*      = u^n + dt [ (1 + w/2) F^n - (w/2) F^{n-1} ] + dt g,   w = dt / dt_prev
-//             (variable-step Adams-Bashforth 2; forward Euler on the first step),
-//   div((1/rho) grad phi) = div(u*) / dt           (PressureSolver, KSP prefix pressure_),
-//   u^{n+1} = u* - dt (1/rho_f) grad phi.
-// With every term explicit the projection commutes with the time integration, so the scheme is
-// second order in time for the velocity as well as in space (Brown, Cortez & Minion 2001,
-// J. Comput. Phys. 168, 464). phi is the pressure (Pa) including the hydrostatic part, up to a
-// constant when no side fixes it. rho and mu are cell fields that may jump (1000:1); tau uses
-// mu + rho nu_t from the turbulence model.
+// Equations. The locally averaged Navier-Stokes equations of the Couette paper
+// (../shared/papers/004, eqs. 3-4), in CFDEM's "model A" (set II of Zhou et al. 2010: the
+// pressure gradient and the stress divergence are shared by both phases, -eps grad P and
+// eps div tau on the fluid, -V_p grad P on each particle), with fluid fraction eps and the
+// interstitial (not superficial) fluid velocity u:
+//   d(eps)/dt + div(eps u) = 0,
+//   d(eps rho u)/dt + div(eps rho u u) = -eps grad P + eps div(tau) + eps rho g + F_pf.
+// Subtracting u times the continuity equation and dividing by eps rho gives what is solved:
+//   du/dt + (u . grad) u = -(1/rho) grad P + (1/rho) div(tau) + g + F_pf / (eps rho).
+// With eps = 1 and F_pf = 0 these are the plain variable-density equations.
+//
+// Momentum exchange (set_momentum_exchange). F_pf = S + K (u^n - u^{n+1}) per unit volume of
+// the cell, with the source S (N/m^3) and coefficient K (kg m^-3 s^-1) of
+// include/talus/coupling/exchange.hpp: S the exact reaction to the drag impulses the particles
+// received over the step, K = sum beta_p / V_cell, both against the interstitial u. At
+// u^{n+1} = u^n the fluid gets exactly S; K makes the drag implicit. The projection carries K
+// (rho_eff below) so that u^{n+1} is the velocity K acts on: the steady pressure drop through a
+// bed is the drag, whatever K dt / rho (a projection blind to K would scale it by 1 / D).
+//
+// One step from u^n to u^{n+1}, A = -div(u u) + u div(u) (the advective form, added once to
+// every registered flux scheme; the correction is left out while eps = 1, where div u = 0),
+// V = (1/rho_f) div(tau), w = dt / dt_prev (variable-step Adams-Bashforth 2; Euler first):
+//   m_f u* = m_f [u^n + dt ((1 + w/2) (A + V)^n - (w/2) (A + V)^{n-1} + g)] + dt (S_f + K_f u^n),
+//            m_f = eps_f rho_f + dt K_f   (so u* = u^n + ... exactly when K = 0),
+//   div((eps_f / rho_eff) grad phi) = [div(eps u*) + (eps^{n+1} - eps^n) / dt] / dt,
+//   u^{n+1} = u* - dt / rho_eff grad phi,   rho_eff = rho_f + dt K_f / eps_f,
+// with face values the means of the two cells beside the face (FaceCoefficients in
+// pressure.hpp). Multiplying out, eps_f rho_f (u^{n+1} - u^n) / dt = eps_f rho_f (...) - eps_f
+// grad phi + S_f + K_f (u^n - u^{n+1}) holds exactly, face by face. With every other term
+// explicit the projection commutes with the time integration, so the scheme is second order in
+// time for the velocity as well as in space (Brown, Cortez & Minion 2001, J. Comput. Phys. 168,
+// 464). phi is the pressure (Pa) including the hydrostatic part, up to a constant when no side
+// fixes it. rho and mu are cell fields that may jump (1000:1); tau = mu_eff (grad u + grad u^T)
+// with mu_eff = mu + rho nu_t from the turbulence model.
 //
 // Step limit (stable_step): advective dt <= cfl / sum_d(max|u_d| / h_d) (boundary speeds
 // included), viscous dt <= 3 / (16 nu_max sum_d 1/h_d^2): the AB2 bound dt lambda <= 1 on the
 // real axis for the diffusion eigenvalues, whose largest row sum is 16/3 / h^2 next to a wall
-// with the quadratic ghost (4 / h^2 inside).
+// with the quadratic ghost (4 / h^2 inside). K sets no limit (implicit).
 //
 // Options: -fluid_rho (1000 kg/m^3), -fluid_mu (1e-3 Pa s), -gravity gx,gy,gz (0,0,-9.81 m/s^2),
 // -channel_slope S (0: tilts gravity about y by atan S so that +x runs downhill), -cfl (0.5),
@@ -23,6 +47,7 @@
 // a testing hook that writes a NaN into u after step N to show the guard stops the run).
 // A non-finite velocity or pressure after a step stops the run naming the step, the field and
 // the place (tests/cases/flow.cmake: bad_input.flow_nan_stops_run).
+// Volume averaging and exchange: tests/mpi/flow_porous_test.cpp.
 #pragma once
 #include <functional>
 #include <memory>
@@ -54,6 +79,18 @@ class Fluid {
   PetscErrorCode stable_step(PetscReal *dt, std::string *reason) const;
   PetscErrorCode step(PetscReal dt);
 
+  // Fluid volume fraction eps (global Vec on grid.cell_dm(), every value in (0, 1]; anything
+  // else is an error naming the cell), copied. Before initialize() it is the initial field
+  // (eps^n = eps^{n+1}); afterwards it is eps^{n+1} of the next step, whose change from the
+  // last step's value enters continuity as d(eps)/dt. Default: 1 everywhere.
+  PetscErrorCode set_fluid_fraction(Vec eps);
+  Vec fluid_fraction() const { return eps_; }
+  // Momentum exchange with the particles, copied and held until changed: source S (N/m^3,
+  // global dof-3 Vec on vector_dm()) and coefficient K >= 0 (kg m^-3 s^-1, global Vec on
+  // grid.cell_dm()); the momentum equation gets S + K (u^n - u^{n+1}) per unit volume (above).
+  // Either may be nullptr: zero. Default: none.
+  PetscErrorCode set_momentum_exchange(Vec source, Vec coefficient);
+
   const grid::Grid &grid() const { return *grid_; }
   const grid::Velocity &velocity() const { return u_; }  // global, one Vec per face DMDA
   Vec pressure() const { return phi_; }
@@ -69,16 +106,24 @@ class Fluid {
 
   // Diagnostics of the last step.
   PetscReal cfl() const { return cfl_; }
-  PetscReal divergence_max() const { return divergence_max_; }  // 1/s
-  PetscReal kinetic_energy() const { return kinetic_energy_; }  // J
+  // Largest continuity residual |div(eps u) + d(eps)/dt| (1/s; |div u| while eps = 1).
+  PetscReal divergence_max() const { return divergence_max_; }
+  PetscReal kinetic_energy() const { return kinetic_energy_; }  // J, of the fluid: eps rho u^2/2
   PetscInt poisson_iterations() const { return pressure_.iterations(); }
   PetscInt steps() const { return step_; }
 
  private:
   PetscErrorCode read_options();
   PetscErrorCode compute_rhs();  // F^n into rhs_
-  PetscErrorCode project(PetscReal dt);
-  PetscErrorCode divergence(const grid::Velocity &local, Vec out) const;
+  PetscErrorCode predict(PetscReal dt);  // u^n -> u* (AB2, gravity, exchange)
+  // Projects u_ with step dt; `implicit_drag` includes K in rho_eff (not in initialize()).
+  PetscErrorCode project(PetscReal dt, bool implicit_drag);
+  // Per cell, div(u), or with `volume_averaged` the continuity residual
+  // div(eps u) + (eps - eps_old) / dt (dt = 0: without the eps term).
+  PetscErrorCode divergence(const grid::Velocity &local, bool volume_averaged, PetscReal dt,
+                            Vec out) const;
+  PetscErrorCode face_coefficients(PetscReal dt, bool implicit_drag, FaceCoefficients *f);
+  PetscErrorCode restore_face_coefficients(FaceCoefficients *f);
   PetscErrorCode update_diagnostics(PetscReal dt);
   PetscErrorCode check_finite() const;
   PetscErrorCode get_stencil(const grid::Velocity &local, const grid::Velocity &out,
@@ -95,6 +140,12 @@ class Fluid {
   Vec phi_ = nullptr, rho_ = nullptr, mu_ = nullptr, nu_t_ = nullptr, mu_eff_ = nullptr;
   Vec nu_ = nullptr, div_ = nullptr, poisson_rhs_ = nullptr;
   Vec rho_local_ = nullptr, mu_local_ = nullptr, phi_local_ = nullptr;
+  // Volume averaging: eps^{n+1}, eps^n; exchange source (vector_dm_) and coefficient.
+  Vec eps_ = nullptr, eps_old_ = nullptr, eps_local_ = nullptr, div_local_ = nullptr;
+  Vec source_ = nullptr, source_local_ = nullptr, drag_ = nullptr, drag_local_ = nullptr;
+  bool porous_ = false;       // eps differs from 1 somewhere, now or in the last step
+  bool has_source_ = false, has_drag_ = false;
+  bool initialized_ = false;
   DM vector_dm_ = nullptr;
   // Faces each component updates in the predictor (interior faces) and in the projection
   // (interior faces plus the boundary faces of outflow and open sides).

@@ -1,8 +1,12 @@
-// The pressure Poisson equation of the variable-density projection,
-//   div( (1/rho) grad phi ) = div(u*) / dt,
-// discretised on the cell-centred grid with the usual 7-point MAC stencil: the coefficient on
-// the face between cells L and R is 1/rho_f with rho_f = (rho_L + rho_R) / 2 (which keeps a
-// fluid at rest across a density jump exactly hydrostatic, tests/cases two_layer). Wall, slip
+// The pressure Poisson equation of the variable-density, volume-averaged projection,
+//   div( (eps_f / rho_eff) grad phi ) = [ div(eps u*) + (eps^{n+1} - eps^n) / dt ] / dt,
+//   rho_eff = rho_f + dt K_f / eps_f,
+// discretised on the cell-centred grid with the usual 7-point MAC stencil. eps is the fluid
+// volume fraction, K the implicit momentum-exchange (drag) coefficient (see fluid.hpp); with
+// eps = 1 and K = 0 it is the plain variable-density equation div((1/rho) grad phi) = div(u*)/dt.
+// Face values are means of the two cells beside the face (FaceCoefficients below, shared with
+// the projection so that the two are exactly consistent): rho_f = (rho_L + rho_R) / 2 keeps a
+// fluid at rest across a density jump exactly hydrostatic (tests/cases two_layer). Wall, slip
 // and inflow sides are Neumann (u* already carries the boundary's normal velocity), outflow and
 // open sides Dirichlet phi = 0 on the face. The matrix holds the negative operator, so it is
 // symmetric positive (semi-)definite and CG applies; with no Dirichlet side the constant null
@@ -11,14 +15,42 @@
 // The KSP has options prefix `pressure_`: CG + hypre BoomerAMG by default, tuned in
 // options/solvers/pressure_boomeramg.opts; options/solvers/pressure_mg.opts selects PETSc's
 // geometric multigrid on the DMDA hierarchy (piecewise-constant interpolation, Galerkin coarse
-// operators). The operator and preconditioner are rebuilt only when rho changes (tracked through
-// the PETSc object state of the density Vec).
+// operators). The operator and preconditioner are rebuilt only when rho, eps or K changed
+// (tracked through the PETSc object state of their Vecs) or, with K != 0, when dt changed.
 #pragma once
 #include <petscksp.h>
 
+#include "talus/flow/stencil.hpp"
 #include "talus/grid/grid.hpp"
 
 namespace talus::flow {
+
+// Face values of the projection's coefficients from ghosted cell arrays: the face p of
+// component c lies between cells p - e_c and p.
+struct FaceCoefficients {
+  View rho, eps;
+  View drag;             // K (kg m^-3 s^-1); drag.a == nullptr: no implicit exchange
+  PetscReal dt = 0.0;    // the step K is implicit over
+  PetscReal mean(const View &v, const Index &p, int c) const {
+    return 0.5 * (v(p) + v(shifted(p, c, -1)));
+  }
+  // rho_eff = rho_f + dt K_f / eps_f: the fluid mass per fluid volume plus the implicit drag.
+  PetscReal effective_density(const Index &p, int c) const {
+    const PetscReal rho_f = mean(rho, p, c);
+    return drag.a ? rho_f + dt * mean(drag, p, c) / mean(eps, p, c) : rho_f;
+  }
+  // eps_f / rho_eff: the Poisson coefficient; dt times it is the projection's.
+  PetscReal mobility(const Index &p, int c) const {
+    return mean(eps, p, c) / effective_density(p, c);
+  }
+};
+
+// The cell fields the Poisson operator depends on (global Vecs on the cell DMDA).
+struct PoissonCoefficients {
+  Vec rho = nullptr, eps = nullptr;
+  Vec drag = nullptr;  // nullptr: K = 0
+  PetscReal dt = 0.0;
+};
 
 class PressureSolver {
  public:
@@ -28,24 +60,31 @@ class PressureSolver {
   ~PressureSolver();
 
   PetscErrorCode setup(const grid::Grid &grid);
-  // Rebuilds the operator if `rho` (global, cell_dm) changed since the last call.
-  PetscErrorCode update_density(Vec rho);
-  // Solves A phi = b for the negative operator A (b = -div(u*)/dt), phi as initial guess.
+  // Rebuilds the operator if one of the coefficients changed since the last call.
+  PetscErrorCode update(const PoissonCoefficients &coefficients);
+  // Solves A phi = b for the negative operator A (b = -rhs above), phi as initial guess.
   // A diverged solve is an error naming the step, the reason and the residual.
   PetscErrorCode solve(Vec b, Vec phi, PetscInt step);
   PetscInt iterations() const { return iterations_; }
   PetscInt rebuilds() const { return rebuilds_; }
 
  private:
-  PetscErrorCode assemble(Vec rho);
+  // The identity and state of a Vec, to notice that it changed.
+  struct Stamp {
+    PetscObjectId id = 0;
+    PetscObjectState state = -1;
+    bool operator==(const Stamp &) const = default;
+  };
+  static PetscErrorCode stamp(Vec v, Stamp *s);
+  PetscErrorCode assemble(const PoissonCoefficients &coefficients);
 
   const grid::Grid *grid_ = nullptr;
   DM dm_ = nullptr;  // star stencil, width 1, same layout as the cell DMDA
   Mat A_ = nullptr;
   KSP ksp_ = nullptr;
   MatNullSpace null_space_ = nullptr;
-  PetscObjectState rho_state_ = -1;
-  PetscObjectId rho_id_ = 0;
+  Stamp rho_stamp_{}, eps_stamp_{}, drag_stamp_{};
+  PetscReal drag_dt_ = -1.0;
   PetscInt iterations_ = 0;
   PetscInt rebuilds_ = 0;
   PetscLogEvent setup_event_ = 0, solve_event_ = 0;

@@ -8,6 +8,8 @@
 
 #include <array>
 
+#include "talus/core/petsc_compat.hpp"
+
 namespace talus::flow {
 
 using Index = std::array<PetscInt, 3>;
