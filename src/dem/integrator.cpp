@@ -36,14 +36,25 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
   *q = r.normalized();
 }
 
+namespace {
+inline void kick_angular(Bodies &b, PetscInt i, PetscReal h) {
+  b.angular_momentum[i] += h * b.torque[i];
+  b.angular_velocity[i] =
+      angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+}
+}  // namespace
+
 void kick(Bodies &b, PetscInt owned, PetscReal h, const Vec3 &gravity) {
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
     b.velocity[i] += h * (b.force[i] / b.mass[i] + gravity);
-    b.angular_momentum[i] += h * b.torque[i];
-    b.angular_velocity[i] =
-        angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+    kick_angular(b, i, h);
   }
+}
+
+void kick_rotation(Bodies &b, PetscInt owned, PetscReal h) {
+  for (PetscInt i = 0; i < owned; ++i)
+    if (!(b.flags[i] & kFrozen)) kick_angular(b, i, h);
 }
 
 void drift(Bodies &b, PetscInt owned, PetscReal dt) {

@@ -265,8 +265,19 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   }
   Bodies &b = particles_.bodies();
   const PetscInt owned = particles_.owned_bodies();
+  // Half-kick: plain velocity Verlet, or the coupling's translational kick plus the torque's.
+  auto half_kick = [&]() -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    if (!velocity_kick_) {
+      kick(b, owned, 0.5 * dt, gravity_);
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+    kick_rotation(b, owned, 0.5 * dt);
+    PetscCall(velocity_kick_(0.5 * dt));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  kick(b, owned, 0.5 * dt, gravity_);
+  PetscCall(half_kick());
   drift(b, owned, dt);
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
@@ -275,7 +286,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscCall(compute_forces(dt));
   if (after_forces_) PetscCall(after_forces_());
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  kick(b, owned, 0.5 * dt, gravity_);
+  PetscCall(half_kick());
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

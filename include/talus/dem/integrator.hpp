@@ -19,6 +19,8 @@ namespace talus::dem {
 
 // v += h (F/m + g), L += h T for owned bodies that are not frozen; then omega from L.
 void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity);
+// The rotational part alone, L += h T and omega from L (a coupling kicks the velocity itself).
+void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h);
 // x += dt v and the free-rotor drift of the orientation, for owned bodies that are not frozen.
 void drift(Bodies &bodies, PetscInt owned, PetscReal dt);
 // One free-rotor drift of orientation q (body -> world) with world angular momentum L and

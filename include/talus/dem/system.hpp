@@ -79,6 +79,12 @@ class DemSystem {
     after_drift_ = std::move(after_drift);
     after_forces_ = std::move(after_forces);
   }
+  // Coupled runs: `kick(h)` replaces v += h (F/m + g) of the owned bodies in both half-kicks
+  // (h = dt/2, bodies' force holding the contact force of the last evaluation). It must apply
+  // gravity itself (this system's gravity is then not applied) and leave frozen bodies alone.
+  // The angular momentum is still kicked here. Unset: plain velocity Verlet.
+  using Kick = std::function<PetscErrorCode(PetscReal h)>;
+  void set_velocity_kick(Kick kick) { velocity_kick_ = std::move(kick); }
   // The contact history, for migration and checkpoints.
   parallel::BodyAttachment &contact_history() { return history_; }
 
@@ -101,6 +107,7 @@ class DemSystem {
   NeighborList neighbors_;
   ContactHistoryAttachment history_{neighbors_};
   Hook after_drift_, after_forces_;
+  Kick velocity_kick_;
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)
