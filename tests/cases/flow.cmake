@@ -77,5 +77,30 @@ talus_add_case(NAME poiseuille ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/pois
                -progress_interval 100000 NP 1 LABELS verification CHECK Channel.ExactProfile)
 talus_add_case(NAME couette ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/couette/couette.opts
                -progress_interval 100000 NP 1 LABELS verification CHECK Channel.ExactProfile)
+# Boundary conditions through the channel scene (src/scene/channel.cpp), exact like the above:
+# an open top (hydrostatic pressure, no shear) down a -channel_slope; a uniform inflow developing
+# into Poiseuille flow before an outflow; a discharge over the full and over half the depth under
+# a slip lid. Measured 2.1e-11, 4.7e-12, 3.6e-12 and 1.3e-11 of the largest speed.
+talus_add_case(NAME open_channel ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/open-channel/open-channel.opts
+               -progress_interval 100000 NP 2 LABELS verification
+               CHECK "Channel.ExactProfile:Channel.Hydrostatic")
+talus_add_case(NAME channel_inflow ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/channel-inflow/channel-inflow.opts
+               -progress_interval 100000 NP 2 LABELS verification CHECK Channel.ExactProfile)
+set(DISCHARGE ${CMAKE_SOURCE_DIR}/cases/channel-discharge/channel-discharge.opts)
+talus_add_case(NAME channel_discharge ARGS -options_file ${DISCHARGE} -progress_interval 100000
+               NP 2 LABELS verification CHECK Channel.ExactProfile)
+talus_add_case(NAME channel_discharge_half_depth ARGS -options_file ${DISCHARGE} -bc_xmin_depth 0.5
+               -progress_interval 100000 NP 1 LABELS verification CHECK Channel.ExactProfile)
+talus_add_failure_test(NAME channel_needs_one_periodic_cross_axis
+                       ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/poiseuille/poiseuille.opts
+                       -grid_cells 4,8,4 -bc_zmin wall -bc_zmax wall
+                       MESSAGE "Scene channel needs exactly one of the y and z axes periodic")
+talus_add_failure_test(NAME channel_inflow_without_outflow ARGS -options_file ${DISCHARGE}
+                       -bc_xmax wall
+                       MESSAGE "Scene channel needs -bc_xmin/-bc_xmax either both periodic or inflow and outflow; here they are inflow and wall")
+talus_add_failure_test(NAME discharge_and_velocity_both_given ARGS -options_file ${DISCHARGE}
+                       -bc_xmin_velocity 1,0,0 MESSAGE "discharge, not both")
+talus_add_failure_test(NAME discharge_depth_above_box ARGS -options_file ${DISCHARGE}
+                       -bc_xmin_depth 2 MESSAGE "Option -bc_xmin_depth = 2\\.? is out of range")
 talus_add_case(NAME two_layer ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/two-layer/two-layer.opts
                -progress_interval 100000 NP 2 LABELS verification CHECK TwoLayer.AtRestAndHydrostatic)
