@@ -59,6 +59,8 @@ file(GLOB_RECURSE TALUS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(FILTER TALUS_SOURCES EXCLUDE REGEX "/src/app/")
 add_library(talus_core STATIC ${TALUS_SOURCES})
 target_include_directories(talus_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+# The model lists (src/<part>/*.def) are included by their registries by path from src/.
+target_include_directories(talus_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(talus_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(talus_core PUBLIC PkgConfig::PETSC MPI::MPI_CXX Eigen3::Eigen ${HDF5_C_LIBRARIES})
 target_compile_options(talus_core PRIVATE ${TALUS_WARNINGS})

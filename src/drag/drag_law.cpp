@@ -14,20 +14,15 @@
 
 namespace talus::drag {
 
-#define TALUS_DRAG(name, description) std::unique_ptr<DragLaw> make_##name();
-#include "drag_list.def"
+#define TALUS_DRAG TALUS_MODEL
+#define TALUS_REGISTRY_LIST "drag/drag_list.def"
+#define TALUS_REGISTRY_INTERFACE DragLaw
+#define TALUS_REGISTRY_TYPE DragRegistry
+#define TALUS_REGISTRY_ACCESSOR drag_laws
+#define TALUS_REGISTRY_FAMILY "drag law"
+#define TALUS_REGISTRY_FACTORY make_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_DRAG
-
-const DragRegistry &drag_laws() {
-  static const DragRegistry registry = [] {
-    DragRegistry r("drag law");
-#define TALUS_DRAG(name, description) r.add(#name, description, make_##name);
-#include "drag_list.def"
-#undef TALUS_DRAG
-    return r;
-  }();
-  return registry;
-}
 
 PetscErrorCode create_drag_law_from_options(MPI_Comm comm, std::unique_ptr<DragLaw> *law,
                                             std::string *name) {

@@ -3,19 +3,14 @@
 
 namespace talus::scene {
 
-#define TALUS_SCENE(name, description) std::unique_ptr<Scene> make_##name();
-#include "scene_list.def"
+#define TALUS_SCENE TALUS_MODEL
+#define TALUS_REGISTRY_LIST "scene/scene_list.def"
+#define TALUS_REGISTRY_INTERFACE Scene
+#define TALUS_REGISTRY_TYPE SceneRegistry
+#define TALUS_REGISTRY_ACCESSOR scenes
+#define TALUS_REGISTRY_FAMILY "scene"
+#define TALUS_REGISTRY_FACTORY make_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_SCENE
-
-const SceneRegistry &scenes() {
-  static const SceneRegistry registry = [] {
-    SceneRegistry r("scene");
-#define TALUS_SCENE(name, description) r.add(#name, description, make_##name);
-#include "scene_list.def"
-#undef TALUS_SCENE
-    return r;
-  }();
-  return registry;
-}
 
 }  // namespace talus::scene

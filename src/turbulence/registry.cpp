@@ -3,19 +3,14 @@
 
 namespace talus::turbulence {
 
-#define TALUS_TURBULENCE(name, description) std::unique_ptr<Model> make_##name();
-#include "model_list.def"
+#define TALUS_TURBULENCE TALUS_MODEL
+#define TALUS_REGISTRY_LIST "turbulence/model_list.def"
+#define TALUS_REGISTRY_INTERFACE Model
+#define TALUS_REGISTRY_TYPE ModelRegistry
+#define TALUS_REGISTRY_ACCESSOR models
+#define TALUS_REGISTRY_FAMILY "turbulence model"
+#define TALUS_REGISTRY_FACTORY make_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_TURBULENCE
-
-const ModelRegistry &models() {
-  static const ModelRegistry registry = [] {
-    ModelRegistry r("turbulence model");
-#define TALUS_TURBULENCE(name, description) r.add(#name, description, make_##name);
-#include "model_list.def"
-#undef TALUS_TURBULENCE
-    return r;
-  }();
-  return registry;
-}
 
 }  // namespace talus::turbulence

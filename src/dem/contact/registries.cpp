@@ -7,49 +7,35 @@
 
 namespace talus::dem {
 
-#define TALUS_CONTACT_MODEL(name, description) std::unique_ptr<ContactModel> make_##name();
-#include "contact_models.def"
+#define TALUS_CONTACT_MODEL TALUS_MODEL
+#define TALUS_REGISTRY_LIST "dem/contact/contact_models.def"
+#define TALUS_REGISTRY_INTERFACE ContactModel
+#define TALUS_REGISTRY_TYPE ContactModelRegistry
+#define TALUS_REGISTRY_ACCESSOR contact_models
+#define TALUS_REGISTRY_FAMILY "contact model (-dem_contact_model)"
+#define TALUS_REGISTRY_FACTORY make_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_CONTACT_MODEL
-#define TALUS_ROLLING_MODEL(name, description) std::unique_ptr<RollingModel> make_rolling_##name();
-#include "rolling_models.def"
+
+#define TALUS_ROLLING_MODEL TALUS_MODEL
+#define TALUS_REGISTRY_LIST "dem/contact/rolling_models.def"
+#define TALUS_REGISTRY_INTERFACE RollingModel
+#define TALUS_REGISTRY_TYPE RollingModelRegistry
+#define TALUS_REGISTRY_ACCESSOR rolling_models
+#define TALUS_REGISTRY_FAMILY "rolling resistance model (-dem_rolling_model)"
+#define TALUS_REGISTRY_FACTORY make_rolling_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_ROLLING_MODEL
-#define TALUS_COHESION_MODEL(name, description) \
-  std::unique_ptr<CohesionModel> make_cohesion_##name();
-#include "cohesion_models.def"
+
+#define TALUS_COHESION_MODEL TALUS_MODEL
+#define TALUS_REGISTRY_LIST "dem/contact/cohesion_models.def"
+#define TALUS_REGISTRY_INTERFACE CohesionModel
+#define TALUS_REGISTRY_TYPE CohesionModelRegistry
+#define TALUS_REGISTRY_ACCESSOR cohesion_models
+#define TALUS_REGISTRY_FAMILY "cohesion model (-dem_cohesion_model)"
+#define TALUS_REGISTRY_FACTORY make_cohesion_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_COHESION_MODEL
-
-const ContactModelRegistry &contact_models() {
-  static const ContactModelRegistry registry = [] {
-    ContactModelRegistry r("contact model (-dem_contact_model)");
-#define TALUS_CONTACT_MODEL(name, description) r.add(#name, description, make_##name);
-#include "contact_models.def"
-#undef TALUS_CONTACT_MODEL
-    return r;
-  }();
-  return registry;
-}
-
-const RollingModelRegistry &rolling_models() {
-  static const RollingModelRegistry registry = [] {
-    RollingModelRegistry r("rolling resistance model (-dem_rolling_model)");
-#define TALUS_ROLLING_MODEL(name, description) r.add(#name, description, make_rolling_##name);
-#include "rolling_models.def"
-#undef TALUS_ROLLING_MODEL
-    return r;
-  }();
-  return registry;
-}
-
-const CohesionModelRegistry &cohesion_models() {
-  static const CohesionModelRegistry registry = [] {
-    CohesionModelRegistry r("cohesion model (-dem_cohesion_model)");
-#define TALUS_COHESION_MODEL(name, description) r.add(#name, description, make_cohesion_##name);
-#include "cohesion_models.def"
-#undef TALUS_COHESION_MODEL
-    return r;
-  }();
-  return registry;
-}
 
 void ContactBatch::resize(std::size_t n) {
   for (auto *v : {&normal, &velocity, &omega_i, &omega_j, &force, &torque_i, &torque_j})

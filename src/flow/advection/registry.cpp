@@ -3,19 +3,14 @@
 
 namespace talus::flow {
 
-#define TALUS_ADVECTION(name, description) std::unique_ptr<AdvectionScheme> make_##name();
-#include "advection_list.def"
+#define TALUS_ADVECTION TALUS_MODEL
+#define TALUS_REGISTRY_LIST "flow/advection/advection_list.def"
+#define TALUS_REGISTRY_INTERFACE AdvectionScheme
+#define TALUS_REGISTRY_TYPE AdvectionRegistry
+#define TALUS_REGISTRY_ACCESSOR advection_schemes
+#define TALUS_REGISTRY_FAMILY "advection scheme"
+#define TALUS_REGISTRY_FACTORY make_
+#include "talus/core/registry_definition.inc"
 #undef TALUS_ADVECTION
-
-const AdvectionRegistry &advection_schemes() {
-  static const AdvectionRegistry registry = [] {
-    AdvectionRegistry r("advection scheme");
-#define TALUS_ADVECTION(name, description) r.add(#name, description, make_##name);
-#include "advection_list.def"
-#undef TALUS_ADVECTION
-    return r;
-  }();
-  return registry;
-}
 
 }  // namespace talus::flow
