@@ -1,0 +1,451 @@
+// Scene `couette_segregation`: the bi-disperse bed sheared by a laminar Couette flow of the
+// Couette paper (../shared/papers/004, Sec. 2.3; ../shared/CASES.md sec. 4): a box periodic in
+// x with no-slip floor and side walls, grains of two sizes deposited by gravity into a bed, a
+// lid moving at the speed of the grid's zmax wall (-bc_zmax_velocity) above the liquid.
+//
+// Phases.
+//  1. Deposition (in setup, DEM alone; its time is not counted in t): -segregation_count
+//     grains placed at random without overlap (dem::Insertion: sizes and mass fractions from
+//     -dem_size_diameters / -dem_size_mass_fractions) in the box's plane up to
+//     -segregation_insert_height (taller than the box: a dense random placement cannot reach
+//     the bed's packing; grains above the grid top belong to the top ranks, decomposition.hpp),
+//     then stepped at the DEM's safe step until their rms speed falls below
+//     -segregation_settle_speed (checked every 100 steps once the free-fall time from the top
+//     of the region has passed) or -segregation_deposit_time passes.
+//     Gravity is reduced by buoyancy, g (1 - rho_f / rho_p), as in liquid at rest (there is no
+//     drag in this phase: grains settle faster than in the liquid, to the same packing).
+//     Every grain must end below the lid (else the run stops: fewer grains or a taller box).
+//  2. The bed is measured (bed_statistics.hpp): surface z_s (half the bulk packing fraction),
+//     liquid height h_f = lid - z_s, Re = u_lid h_f / nu, Shields numbers of both sizes,
+//     printed and written to segregation_summary.json; -segregation_tracked coarse grains are
+//     chosen from the surface to half the bed; the lid wall is added for the grains.
+//  3. The sheared run, t from 0 to -t_final (for now the lid wall shears the grains through
+//     contact only: the fluid and its coupling come with the coupled scene base,
+//     scene/coupled_box.hpp, when it is on main): every -segregation_sample_interval the mean height
+//     of each class (segregation.csv) and the tracked grains (tracked_grains.csv); from
+//     -segregation_average_start on, the profiles are accumulated (bed_profile.csv at the end).
+//
+// Options: -segregation_count, -segregation_insert_height (m), -segregation_deposit_time (s),
+//          -segregation_settle_speed (m/s), -segregation_material, -segregation_wall_material,
+//          -segregation_tracked, -segregation_sample_interval (s), -segregation_average_start
+//          (s), -segregation_profile_bins; and those of the grid, fluid, DEM and insertion.
+// Outputs (in -output_dir): segregation_summary.json, segregation.csv (t, mean_height_fine,
+//   mean_height_coarse, count_fine, count_coarse), tracked_grains.csv (t, grain, id, x
+//   unwrapped, y, z, u_x, u_z), bed_profile.csv (z, phi, phi_fine, phi_coarse, u_x, after
+//   deposition: phi_deposited), snapshots spheres.xmf / bodies.xmf. Plots:
+//   tools/plot_segregation.py. Case: cases/couette-segregation/. Test:
+//   tests/cases/segregation.cmake with tests/verification/segregation_check.cpp.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "talus/core/options.hpp"
+#include "talus/diagnostics/bed_statistics.hpp"
+#include "talus/dem/insertion.hpp"
+#include "talus/dem/output.hpp"
+#include "talus/dem/removal.hpp"
+#include "talus/dem/system.hpp"
+#include "talus/flow/fluid.hpp"
+#include "talus/grid/grid.hpp"
+#include "talus/io/csv.hpp"
+#include "talus/parallel/dem_exchange.hpp"
+#include "talus/scene/dem_step_limit.hpp"
+#include "talus/scene/scene.hpp"
+
+namespace talus::scene {
+
+namespace {
+
+using dem::Box;
+using dem::Vec3;
+namespace diag = talus::diagnostics;
+
+// The paper's stated numbers (Sec. 2.3), printed next to ours.
+constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
+
+class CouetteSegregation final : public Scene {
+ public:
+  PetscErrorCode setup(const RunContext &ctx) override {
+    PetscFunctionBeginUser;
+    ctx_ = ctx;
+    PetscCall(grid_.setup(ctx.comm));
+    PetscCall(fluid_.setup(grid_));
+    PetscCall(dem_.setup_from_options(ctx.comm));
+    PetscCall(read_options());
+    PetscCall(build_walls());
+    PetscCall(decomposition_.setup_from_dmda(grid_.cell_dm(), origin(), length()));
+    PetscCall(insertion_.setup(ctx.comm, &dem_.particles(), material_,
+                               dem_.materials().material(material_).density));
+    PetscCall(check_size_classes());
+    // The halo must cover the DEM's skin (a fraction <= 1 of the smallest radius).
+    PetscCall(exchange_.setup(decomposition_, 0.5 * insertion_.sizes().diameters[fine_]));
+    PetscCall(deposit());
+    PetscCall(measure_bed());
+    PetscCall(snapshots_.setup(ctx.comm, ctx.output_dir));
+    PetscCall(segregation_.open(ctx.comm, ctx.output_dir + "/segregation.csv",
+                                {"t", "mean_height_fine", "mean_height_coarse", "count_fine",
+                                 "count_coarse"}));
+    PetscCall(tracks_.open(ctx.comm, ctx.output_dir + "/tracked_grains.csv",
+                           diag::TrackedGrains::columns()));
+    PetscCall(sample(0.0));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode stable_step(StepLimit *limit) override { return dem_step_limit(dem_, limit); }
+
+  PetscErrorCode step(PetscReal t, PetscReal dt) override {
+    PetscFunctionBeginUser;
+    PetscCall(dem_.step(dt));
+    if (t + dt >= next_sample_ * (1 - 1e-12)) PetscCall(sample(t + dt));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  std::vector<std::string> series_columns() const override {
+    return {"kinetic_energy", "sphere_contacts", "wall_contacts", "max_overlap"};
+  }
+  PetscErrorCode series_values(std::vector<PetscReal> *values) override {
+    PetscFunctionBeginUser;
+    const auto &s = dem_.contact_stats();
+    PetscReal sum[3] = {dem_.kinetic_energy(), (PetscReal)s.sphere_contacts,
+                        (PetscReal)s.wall_contacts};
+    PetscReal overlap = s.max_overlap;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 3, MPIU_REAL, MPI_SUM, ctx_.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overlap, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
+    *values = {sum[0], sum[1], sum[2], overlap};
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode progress(std::string *line) override {
+    char text[160];
+    PetscFunctionBeginUser;
+    std::snprintf(text, sizeof text, "mean height fine %.3f mm coarse %.3f mm",
+                  1e3 * (double)last_heights_[fine_], 1e3 * (double)last_heights_[coarse_]);
+    *line = text;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode write_snapshot(PetscInt index, PetscReal t) override {
+    PetscFunctionBeginUser;
+    PetscCall(snapshots_.write(index, t, dem_.particles()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode finish(PetscReal t) override {
+    PetscFunctionBeginUser;
+    PetscCall(segregation_.close());
+    PetscCall(tracks_.close());
+    diag::BedProfiles::Result r;
+    PetscCall(profiles_.result(&r));
+    PetscCheck(r.samples > 0, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "No profile sample was taken between -segregation_average_start %g s and "
+               "-t_final %g s; lower -segregation_average_start or -segregation_sample_interval",
+               (double)average_start_, (double)t);
+    PetscCall(io::write_csv(ctx_.comm, ctx_.output_dir + "/bed_profile.csv",
+                            {"z", "phi", "phi_fine", "phi_coarse", "u_x", "phi_deposited"},
+                            {r.z, r.phi, r.phi_class[fine_], r.phi_class[coarse_], r.velocity,
+                             deposited_.phi}));
+    PetscCall(write_summary(t, r.samples));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+ private:
+  Vec3 origin() const { return Vec3(grid_.origin()[0], grid_.origin()[1], grid_.origin()[2]); }
+  Vec3 length() const { return Vec3(grid_.length()[0], grid_.length()[1], grid_.length()[2]); }
+  PetscReal lid_speed() const { return grid_.boundary(5).velocity[0]; }
+
+  PetscErrorCode read_options() {
+    PetscFunctionBeginUser;
+    const auto names = dem_.materials().names();
+    std::string material = names.front(), wall_material = names.front();
+    PetscOptionsBegin(ctx_.comm, "", "Couette segregation scene", "");
+    PetscCall(opt::integer(PetscOptionsObject, "-segregation_count", "Grains deposited",
+                           count_, &count_, 1));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_insert_height",
+                        "Top of the region the grains are placed in before they fall (m above "
+                        "the floor)",
+                        insert_height_, &insert_height_, opt::Positive));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_deposit_time",
+                        "Longest deposition (DEM alone, before t = 0) (s)", deposit_time_,
+                        &deposit_time_, opt::Positive));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_settle_speed",
+                        "Deposition ends when the rms grain speed is below this (m/s)",
+                        settle_speed_, &settle_speed_, opt::Positive));
+    PetscCall(opt::choice(PetscOptionsObject, "-segregation_material", "Material of the grains",
+                          names, material, &material));
+    PetscCall(opt::choice(PetscOptionsObject, "-segregation_wall_material",
+                          "Material of the floor, side walls and lid", names, wall_material,
+                          &wall_material));
+    PetscCall(opt::integer(PetscOptionsObject, "-segregation_tracked",
+                           "Coarse grains tracked from the surface to half the bed", tracked_count_,
+                           &tracked_count_, 0));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_sample_interval",
+                        "Simulated time between samples of heights, tracks and profiles (s)",
+                        sample_interval_, &sample_interval_, opt::Positive));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_average_start",
+                        "Time from which the profiles are averaged (s)", average_start_,
+                        &average_start_, opt::NonNegative));
+    PetscCall(opt::integer(PetscOptionsObject, "-segregation_profile_bins",
+                           "Height bins of the profiles over the box height", bins_, &bins_, 4));
+    PetscOptionsEnd();
+    material_ = dem_.materials().index(material);
+    wall_material_ = dem_.materials().index(wall_material);
+    PetscCheck(grid_.periodic(0) && !grid_.periodic(1) && !grid_.periodic(2), ctx_.comm,
+               PETSC_ERR_USER_INPUT,
+               "The Couette segregation box is periodic in x only: set -bc_xmin periodic "
+               "-bc_xmax periodic and walls on the other sides");
+    PetscCheck(dem_.walls().empty(), ctx_.comm, PETSC_ERR_USER_INPUT,
+               "The Couette segregation scene builds its floor, side walls and lid from the "
+               "grid box; remove -dem_walls.");
+    PetscCheck(insert_height_ >= length().z(), ctx_.comm, PETSC_ERR_USER_INPUT,
+               "-segregation_insert_height %g m is below the box top %g m: the grains are placed "
+               "in the whole box and above it; use at least %g",
+               (double)insert_height_, (double)length().z(), (double)length().z());
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode build_walls() {
+    PetscFunctionBeginUser;
+    const Vec3 lo = origin(), hi = origin() + length();
+    auto &walls = dem_.walls();
+    walls.push_back(dem::make_plane_wall("floor", wall_material_, lo, Vec3::UnitZ()));
+    walls.push_back(dem::make_plane_wall("y_low", wall_material_, lo, Vec3::UnitY()));
+    walls.push_back(dem::make_plane_wall("y_high", wall_material_, hi, -Vec3::UnitY()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode check_size_classes() {
+    PetscFunctionBeginUser;
+    const auto &d = insertion_.sizes().diameters;
+    PetscCheck(d.size() == 2, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "The Couette segregation scene is bi-disperse: -dem_size_diameters needs two "
+               "sizes (fine and coarse), not %zu",
+               d.size());
+    PetscCheck(d[0] != d[1], ctx_.comm, PETSC_ERR_USER_INPUT,
+               "-dem_size_diameters gives two equal sizes %g m: fine and coarse must differ",
+               (double)d[0]);
+    fine_ = d[0] < d[1] ? 0 : 1;
+    coarse_ = 1 - fine_;
+    last_heights_.assign(2, 0.0);
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscReal grain_density() const { return dem_.materials().material(material_).density; }
+
+  PetscErrorCode fluid_properties(PetscReal *rho, PetscReal *nu) const {
+    PetscReal mu;
+    PetscFunctionBeginUser;
+    PetscCall(VecMax(fluid_.density(), nullptr, rho));
+    PetscCall(VecMax(fluid_.viscosity(), nullptr, &mu));
+    *nu = mu / *rho;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // Phase 1 (see the top of the file).
+  PetscErrorCode deposit() {
+    PetscReal rho_f = 0, nu = 0;
+    PetscFunctionBeginUser;
+    auto &particles = dem_.particles();
+    const Vec3 lo = origin(), l = length();
+    const Box region{lo, Vec3(lo.x() + l.x(), lo.y() + l.y(), lo.z() + insert_height_)};
+    PetscInt placed;
+    PetscCall(insertion_.insert(&particles, region, count_, Vec3::Zero(), &placed));
+    PetscCheck(placed == count_, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "Only %" PetscInt_FMT " of -segregation_count %" PetscInt_FMT " grains fit at "
+               "random below -segregation_insert_height %g m; raise it",
+               placed, count_, (double)insert_height_);
+    PetscCall(exchange_.rebuild(particles, &dem_.contact_history(), 0));
+    parallel::connect(dem_, exchange_);
+
+    PetscCall(fluid_properties(&rho_f, &nu));
+    const Vec3 gravity = dem_.gravity();
+    dem_.set_gravity(gravity * (1.0 - rho_f / grain_density()));
+    // Settling is judged only after the free-fall time from the top of the region.
+    const PetscReal fall_time = std::sqrt(2 * insert_height_ / dem_.gravity().norm());
+    const double start = MPI_Wtime();
+    PetscReal t = 0.0, rms = PETSC_MAX_REAL, dt = 0.0;
+    PetscInt steps = 0;
+    while (t < deposit_time_) {
+      StepLimit limit;  // the contact time shortens as the grains speed up: every step
+      PetscCall(dem_step_limit(dem_, &limit));
+      dt = limit.dt;
+      if (steps % 100 == 0) {
+        PetscCall(rms_speed(&rms));
+        if (t > fall_time && rms < settle_speed_) break;
+        if (steps % 5000 == 0)
+          PetscCall(PetscPrintf(ctx_.comm,
+                                "Deposition: t = %.4f s, step %" PetscInt_FMT
+                                ", dt %.3g s, rms speed %.3g m/s\n",
+                                (double)t, steps, (double)dt, (double)rms));
+      }
+      PetscCall(dem_.step(dt));
+      t += dt;
+      ++steps;
+    }
+    PetscCall(rms_speed(&rms));
+    dem_.set_gravity(gravity);
+    deposit_seconds_ = MPI_Wtime() - start;
+    deposit_t_ = t;
+    deposit_steps_ = steps;
+    deposit_rms_ = rms;
+    PetscCall(dem::check_body_count(ctx_.comm, particles, insertion_.inserted(), 0, t));
+    PetscCall(PetscPrintf(ctx_.comm,
+                          "Deposition: %" PetscInt_FMT " grains settled in %.4f s (%" PetscInt_FMT
+                          " steps, %.1f s wall), rms speed %.3g m/s%s\n",
+                          count_, (double)t, steps, deposit_seconds_, (double)rms,
+                          rms < settle_speed_ ? "" : " (NOT below -segregation_settle_speed)"));
+    // Every grain below the lid, which is now added.
+    PetscReal top = PETSC_MIN_REAL;
+    const auto &b = particles.bodies();
+    for (PetscInt p = 0; p < particles.owned_bodies(); ++p)
+      top = std::max(top, b.position[p].z() + 0.5 * b.diameter[p]);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &top, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
+    const PetscReal lid = origin().z() + length().z();
+    PetscCheck(top < lid, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "The deposited bed reaches z = %g m, above the lid at %g m: lower "
+               "-segregation_count or raise the box (-domain_length)",
+               (double)top, (double)lid);
+    dem_.walls().push_back(dem::make_plane_wall("lid", wall_material_, origin() + length(),
+                                                -Vec3::UnitZ(), Vec3(lid_speed(), 0, 0)));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode rms_speed(PetscReal *rms) const {
+    PetscFunctionBeginUser;
+    const auto &b = dem_.particles().bodies();
+    PetscReal sums[2] = {0, 0};
+    for (PetscInt p = 0; p < dem_.particles().owned_bodies(); ++p) {
+      sums[0] += b.velocity[p].squaredNorm();
+      sums[1] += 1;
+    }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPIU_REAL, MPI_SUM, ctx_.comm));
+    *rms = std::sqrt(sums[0] / std::max<PetscReal>(sums[1], 1));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // Phase 2 (see the top of the file).
+  PetscErrorCode measure_bed() {
+    PetscReal rho_f = 0, nu = 0;
+    PetscFunctionBeginUser;
+    const Vec3 lo = origin(), l = length();
+    PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
+    profiles_.add_sample(diag::owned_grains(dem_.particles()));
+    PetscCall(profiles_.result(&deposited_));
+    profiles_.reset();
+    PetscCall(diag::bed_surface_height(deposited_.z, deposited_.phi, profiles_.bin_height(),
+                                       &surface_, &bulk_phi_));
+    PetscCall(fluid_properties(&rho_f, &nu));
+    const auto &d = insertion_.sizes().diameters;
+    const PetscReal g = dem_.gravity().norm();
+    liquid_height_ = lo.z() + l.z() - surface_;
+    const auto fine = diag::couette_numbers(lid_speed(), liquid_height_, nu, rho_f,
+                                            grain_density(), g, d[fine_]);
+    const auto coarse = diag::couette_numbers(lid_speed(), liquid_height_, nu, rho_f,
+                                              grain_density(), g, d[coarse_]);
+    reynolds_ = fine.reynolds;
+    shear_stress_ = fine.shear_stress;
+    shields_fine_ = fine.shields;
+    shields_coarse_ = coarse.shields;
+    PetscCall(PetscPrintf(ctx_.comm,
+                          "Bed: surface %.3f mm (half the bulk packing %.3f), liquid above it "
+                          "%.3f mm; lid %.4g m/s: Re = u h / nu = %.3f (paper 0.97), tau_b = "
+                          "%.3g Pa, Shields fine %.3f (paper 0.45) coarse %.3f\n",
+                          1e3 * (double)surface_, (double)bulk_phi_, 1e3 * (double)liquid_height_,
+                          (double)lid_speed(), (double)reynolds_, (double)shear_stress_,
+                          (double)shields_fine_, (double)shields_coarse_));
+    const PetscReal half = lo.z() + 0.5 * (surface_ - lo.z());
+    const Vec3 centre = lo + 0.5 * l;
+    PetscCall(tracked_.select(ctx_.comm, &dem_.particles(), coarse_, tracked_count_, centre.x(),
+                              centre.y(), surface_, half, l.x()));
+    PetscCall(write_summary(0.0, 0));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // Phase 3: one sample of heights and tracks, and of the profiles once averaging has begun.
+  PetscErrorCode sample(PetscReal t) {
+    std::vector<PetscInt> count;
+    std::vector<std::vector<PetscReal>> rows;
+    PetscFunctionBeginUser;
+    const auto grains = diag::owned_grains(dem_.particles());
+    PetscCall(diag::mean_heights(ctx_.comm, grains, 2, &last_heights_, &count));
+    PetscCheck(count[0] + count[1] == count_, ctx_.comm, PETSC_ERR_PLIB,
+               "At t = %g s the run holds %" PetscInt_FMT " grains, not the %" PetscInt_FMT
+               " deposited",
+               (double)t, count[0] + count[1], count_);
+    const PetscReal row[5] = {t, last_heights_[fine_], last_heights_[coarse_],
+                              (PetscReal)count[fine_], (PetscReal)count[coarse_]};
+    PetscCall(segregation_.row(row));
+    PetscCall(tracked_.record(t, dem_.particles(), &rows));
+    for (const auto &r : rows) PetscCall(tracks_.row(r));
+    if (t >= average_start_ * (1 - 1e-12)) profiles_.add_sample(grains);
+    next_sample_ += sample_interval_;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  PetscErrorCode write_summary(PetscReal t, PetscInt samples) const {
+    PetscMPIInt rank;
+    PetscFunctionBeginUser;
+    PetscCallMPI(MPI_Comm_rank(ctx_.comm, &rank));
+    if (rank != 0) PetscFunctionReturn(PETSC_SUCCESS);
+    const std::string path = ctx_.output_dir + "/segregation_summary.json";
+    std::FILE *f = std::fopen(path.c_str(), "w");
+    PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write %s (check -output_dir)",
+               path.c_str());
+    const auto &d = insertion_.sizes().diameters;
+    std::fprintf(f, "{\n  \"grains\": %d,\n  \"d_fine\": %.10g,\n  \"d_coarse\": %.10g,\n",
+                 (int)count_, (double)d[fine_], (double)d[coarse_]);
+    std::fprintf(f, "  \"deposition_time\": %.10g,\n  \"deposition_steps\": %d,\n",
+                 (double)deposit_t_, (int)deposit_steps_);
+    std::fprintf(f, "  \"deposition_rms_speed\": %.10g,\n  \"deposition_seconds\": %.4g,\n",
+                 (double)deposit_rms_, deposit_seconds_);
+    std::fprintf(f, "  \"bed_surface\": %.10g,\n  \"bulk_packing_fraction\": %.10g,\n",
+                 (double)surface_, (double)bulk_phi_);
+    std::fprintf(f, "  \"liquid_height\": %.10g,\n  \"lid_speed\": %.10g,\n",
+                 (double)liquid_height_, (double)lid_speed());
+    std::fprintf(f, "  \"bed_shear_stress\": %.10g,\n  \"reynolds\": %.10g,\n",
+                 (double)shear_stress_, (double)reynolds_);
+    std::fprintf(f, "  \"shields_fine\": %.10g,\n  \"shields_coarse\": %.10g,\n",
+                 (double)shields_fine_, (double)shields_coarse_);
+    std::fprintf(f, "  \"paper_reynolds\": %g,\n  \"paper_shields_fine\": %g,\n",
+                 (double)kPaperReynolds, (double)kPaperShields);
+    std::fprintf(f, "  \"tracked_ids\": [");
+    for (std::size_t k = 0; k < tracked_.ids().size(); ++k)
+      std::fprintf(f, "%s%lld", k ? ", " : "", (long long)tracked_.ids()[k]);
+    std::fprintf(f, "],\n  \"t_end\": %.10g,\n  \"profile_samples\": %d\n}\n", (double)t,
+                 (int)samples);
+    std::fclose(f);
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  RunContext ctx_;
+  grid::Grid grid_;
+  flow::Fluid fluid_;
+  dem::DemSystem dem_;
+  parallel::Decomposition decomposition_;
+  parallel::DemExchange exchange_;
+  dem::Insertion insertion_;
+  dem::ParticleOutput snapshots_;
+  diag::BedProfiles profiles_;
+  diag::BedProfiles::Result deposited_;
+  diag::TrackedGrains tracked_;
+  io::CsvWriter segregation_, tracks_;
+
+  PetscInt count_ = 10236, tracked_count_ = 5, bins_ = 60;
+  PetscReal insert_height_ = 0.075, deposit_time_ = 1.0, settle_speed_ = 5e-3;
+  PetscReal sample_interval_ = 0.1, average_start_ = 0.0, next_sample_ = 0.0;
+  std::int32_t material_ = 0, wall_material_ = 0, fine_ = 0, coarse_ = 1;
+
+  PetscReal deposit_t_ = 0, deposit_rms_ = 0;
+  PetscInt deposit_steps_ = 0;
+  double deposit_seconds_ = 0;
+  PetscReal surface_ = 0, bulk_phi_ = 0, liquid_height_ = 0, reynolds_ = 0, shear_stress_ = 0;
+  PetscReal shields_fine_ = 0, shields_coarse_ = 0;
+  std::vector<PetscReal> last_heights_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scene> make_couette_segregation() {
+  return std::make_unique<CouetteSegregation>();
+}
+
+}  // namespace talus::scene

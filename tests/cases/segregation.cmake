@@ -1,0 +1,22 @@
+# The Couette segregation scene (src/scene/couette_segregation.cpp), tiny: 300 grains in a box
+# of 12 ds x 6 ds x 15 ds (24 x 12 x 30 mm, 10 x 5 x 20 cells of the published size), deposited
+# and sheared for 0.02 s on one rank (about 10 s): counts, the profile integral, the bed and
+# its Re and Shields numbers, the tracked grains (tests/verification/segregation_check.cpp).
+set(TALUS_DIR ${CMAKE_SOURCE_DIR})
+talus_add_case(NAME segregation_tiny
+               ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+                    -options_unused_warn
+                    -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 300
+                    -t_final 0.02 -segregation_sample_interval 0.005
+                    -segregation_average_start 0 -segregation_profile_bins 60
+                    -output_interval 0 -progress_interval 1000
+               CHECK "SegregationCheck.*"
+               LABELS verification TIMEOUT 300)
+talus_add_failure_test(NAME segregation_monodisperse
+                       ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+                            -dem_size_diameters 0.002 -dem_size_mass_fractions 1
+                       MESSAGE "needs two sizes")
+talus_add_failure_test(NAME segregation_not_periodic
+                       ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+                            -bc_xmin wall -bc_xmax wall
+                       MESSAGE "periodic in x only")

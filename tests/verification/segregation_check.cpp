@@ -1,0 +1,120 @@
+// Checks of the tiny Couette segregation run (tests/cases/segregation.cmake, scene
+// src/scene/couette_segregation.cpp): every output exists and is consistent.
+//  - counts: the summary's grains = fine + coarse in every row of segregation.csv, and the
+//    number fractions follow the mass fractions given (-dem_size_mass_fractions 0.636, 0.364
+//    with d 2, 3 mm: n_fine / n = 0.855; within one grain of rounding per class);
+//  - the packing-fraction profiles (time-averaged and as deposited) integrate over height to
+//    the grains' volume, N_f pi d_f^3 / 6 + N_c pi d_c^3 / 6, within the CSV's 10 digits;
+//  - the bed: bulk packing fraction of a random packing of spheres 0.50-0.64 (a shallow bed of
+//    few grains in a narrow box, walls included, packs looser than 0.6), surface inside the
+//    box, Re and Shields recomputed from the summary's liquid height (Re = u h / nu,
+//    theta = rho_f nu u / (h (rho_p - rho_f) g d));
+//  - mean heights inside the bed, tracked grains: N rows per record, numbered 1..N, from the
+//    highest down at t = 0, all inside the box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace {
+
+std::string dir() { return talus::test::case_output_dir(); }
+
+// The numbers of the flat JSON summary the scene writes (no nesting; arrays skipped).
+double summary(const std::string &key) {
+  std::ifstream in(dir() + "/segregation_summary.json");
+  EXPECT_TRUE(in.good()) << "segregation_summary.json is missing";
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str(), quoted = "\"" + key + "\":";
+  const auto at = text.find(quoted);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << key << " not in segregation_summary.json";
+    return NAN;
+  }
+  return std::stod(text.substr(at + quoted.size()));
+}
+
+// The tiny case's physical parameters (cases/couette-segregation/couette-segregation.opts).
+constexpr double kLidSpeed = 0.083, kNu = 6e-4, kRhoF = 1400, kRhoP = 2500, kG = 9.81;
+constexpr double kLength[3] = {0.024, 0.012, 0.030};
+
+}  // namespace
+
+TEST(SegregationCheck, CountsAndProfileIntegral) {
+  const double grains = summary("grains"), d_f = summary("d_fine"), d_c = summary("d_coarse");
+  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
+  ASSERT_GE(s.at("t").size(), 2u);
+  for (std::size_t r = 0; r < s.at("t").size(); ++r)
+    EXPECT_EQ(s.at("count_fine")[r] + s.at("count_coarse")[r], grains) << "row " << r;
+  const double n_f = s.at("count_fine")[0], n_c = s.at("count_coarse")[0];
+  // Number fraction of the fine class from the mass fractions: (f_f / d_f^3) / sum.
+  const double w_f = 0.6363636364 / std::pow(d_f, 3), w_c = 0.3636363636 / std::pow(d_c, 3);
+  EXPECT_NEAR(n_f, grains * w_f / (w_f + w_c), 1.0);
+
+  const auto p = talus::test::read_csv(dir() + "/bed_profile.csv");
+  const auto &z = p.at("z");
+  ASSERT_GE(z.size(), 4u);
+  const double dz = z[1] - z[0], area = kLength[0] * kLength[1];
+  const double volume = M_PI / 6 * (n_f * std::pow(d_f, 3) + n_c * std::pow(d_c, 3));
+  for (const char *column : {"phi", "phi_deposited"}) {
+    double integral = 0;
+    for (double phi : p.at(column)) integral += phi * area * dz;
+    EXPECT_NEAR(integral, volume, 1e-8 * volume) << column;
+  }
+  double fine = 0, coarse = 0;
+  for (std::size_t b = 0; b < z.size(); ++b) {
+    fine += p.at("phi_fine")[b] * area * dz;
+    coarse += p.at("phi_coarse")[b] * area * dz;
+    EXPECT_LE(p.at("phi")[b], 0.75) << "bin " << b;  // no bin denser than spheres can pack
+  }
+  EXPECT_NEAR(fine, M_PI / 6 * n_f * std::pow(d_f, 3), 1e-8 * volume);
+  EXPECT_NEAR(coarse, M_PI / 6 * n_c * std::pow(d_c, 3), 1e-8 * volume);
+  std::printf("grains %g (fine %g, coarse %g), profile integral matches %.6e m^3\n", grains, n_f,
+              n_c, volume);
+}
+
+TEST(SegregationCheck, BedAndCouetteNumbers) {
+  const double surface = summary("bed_surface"), h = summary("liquid_height");
+  const double bulk = summary("bulk_packing_fraction");
+  EXPECT_GT(bulk, 0.50);
+  EXPECT_LT(bulk, 0.64);
+  EXPECT_GT(surface, 0.0);
+  EXPECT_LT(surface, kLength[2]);
+  EXPECT_NEAR(h, kLength[2] - surface, 1e-9);
+  EXPECT_NEAR(summary("reynolds"), kLidSpeed * h / kNu, 1e-8);
+  const double tau = kRhoF * kNu * kLidSpeed / h;
+  EXPECT_NEAR(summary("shields_fine"), tau / ((kRhoP - kRhoF) * kG * summary("d_fine")), 1e-8);
+  EXPECT_NEAR(summary("shields_coarse"), tau / ((kRhoP - kRhoF) * kG * summary("d_coarse")),
+              1e-8);
+  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
+  for (const char *c : {"mean_height_fine", "mean_height_coarse"})
+    for (double v : s.at(c)) {
+      EXPECT_GT(v, 0.0) << c;
+      EXPECT_LT(v, surface) << c;
+    }
+  std::printf("bed surface %.3f mm, bulk packing %.3f, Re %.3f, Shields fine %.3f\n", 1e3 * surface,
+              bulk, summary("reynolds"), summary("shields_fine"));
+}
+
+TEST(SegregationCheck, TrackedGrains) {
+  const auto t = talus::test::read_csv(dir() + "/tracked_grains.csv");
+  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
+  const std::size_t records = s.at("t").size(), rows = t.at("t").size();
+  ASSERT_GT(rows, 0u);
+  ASSERT_EQ(rows % records, 0u);
+  const std::size_t n = rows / records;
+  for (std::size_t r = 0; r < rows; ++r) {
+    EXPECT_EQ(t.at("grain")[r], double(r % n + 1));
+    EXPECT_GT(t.at("z")[r], 0.0);
+    EXPECT_LT(t.at("z")[r], kLength[2]);
+    EXPECT_GE(t.at("y")[r], 0.0);
+    EXPECT_LE(t.at("y")[r], kLength[1]);
+    if (r < n && r > 0) {
+      EXPECT_LE(t.at("z")[r], t.at("z")[r - 1]);  // numbered from the top
+    }
+  }
+}
