@@ -76,6 +76,7 @@ Fluid::~Fluid() {
     VecDestroy(&u_local_[c]);
     VecDestroy(&rhs_[c]);
     VecDestroy(&rhs_old_[c]);
+    VecDestroy(&viscous_rhs_[c]);
   }
   for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_, &rho_local_,
                  &mu_local_, &phi_local_, &eps_, &eps_old_, &eps_local_, &div_local_, &source_,
@@ -100,12 +101,17 @@ PetscErrorCode Fluid::read_options() {
                       cfl_target_, &cfl_target_, opt::Range{0.0, 1.0, true, false}));
   PetscCall(opt::choice(PetscOptionsObject, "-flow_advection", "Momentum advection scheme",
                         advection_schemes().names(), advection_name_, &advection_name_));
+  PetscCall(opt::choice(PetscOptionsObject, "-flow_viscous",
+                        "Viscous term: explicit (AB2) or implicit (Crank-Nicolson, KSP prefix "
+                        "viscous_)",
+                        {"explicit", "implicit"}, viscous_name_, &viscous_name_));
   PetscCall(opt::choice(PetscOptionsObject, "-turbulence_model", "Turbulence model",
                         turbulence::models().names(), turbulence_name_, &turbulence_name_));
   PetscCall(opt::integer(PetscOptionsObject, "-flow_debug_nan_step",
                          "Testing hook: write a NaN into u after this step (0 = off)",
                          debug_nan_step_, &debug_nan_step_, 0));
   PetscOptionsEnd();
+  implicit_viscous_ = viscous_name_ == "implicit";
   const PetscReal theta = std::atan(channel_slope_);
   const grid::Vec3 g = gravity_;
   gravity_[0] = g[0] * std::cos(theta) - g[2] * std::sin(theta);
@@ -170,6 +176,10 @@ PetscErrorCode Fluid::setup(const grid::Grid &grid) {
   PetscCall(DMCreateLocalVector(vector_dm_, &source_local_));
   PetscCall(VecSet(source_, 0.0));
   PetscCall(pressure_.setup(grid));
+  if (implicit_viscous_) {
+    PetscCall(viscous_solver_.setup(grid, predictor_faces_));
+    for (int c = 0; c < 3; ++c) PetscCall(VecDuplicate(u_[c], &viscous_rhs_[c]));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -290,7 +300,8 @@ PetscErrorCode Fluid::stable_step(PetscReal *dt, std::string *reason) const {
     inverse_h2 += 1.0 / (grid_->spacing()[d] * grid_->spacing()[d]);
   }
   const PetscReal advective = rate > 0 ? cfl_target_ / rate : PETSC_MAX_REAL;
-  const PetscReal viscous = 3.0 / (16.0 * nu_max_ * inverse_h2);
+  const PetscReal viscous =
+      implicit_viscous_ ? PETSC_MAX_REAL : 3.0 / (16.0 * nu_max_ * inverse_h2);
   if (advective <= viscous) {
     *dt = advective;
     *reason = "advective CFL";
@@ -360,7 +371,7 @@ PetscErrorCode Fluid::compute_rhs() {
   PetscCall(PetscLogEventBegin(viscous_event_, 0, 0, 0, 0));
   PetscCall(DMDAVecGetArrayRead(cell, mu_local_, &mu.a));
   PetscCall(DMDAVecGetArrayRead(cell, rho_local_, &rho.a));
-  add_viscous_term(s, mu, rho);
+  add_viscous_term(s, mu, rho, implicit_viscous_ ? StressPart::transpose : StressPart::full);
   PetscCall(DMDAVecRestoreArrayRead(cell, rho_local_, &rho.a));
   PetscCall(DMDAVecRestoreArrayRead(cell, mu_local_, &mu.a));
   PetscCall(PetscLogEventEnd(viscous_event_, 0, 0, 0, 0));
@@ -395,47 +406,70 @@ PetscErrorCode Fluid::restore_face_coefficients(FaceCoefficients *f) {
 
 PetscErrorCode Fluid::predict(PetscReal dt) {
   const bool exchange = has_source_ || has_drag_;
+  const bool per_face = exchange || implicit_viscous_;  // needs the face coefficients
   FaceCoefficients face;
+  View mu;
   const PetscScalar *const *const *const *S = nullptr;
   PetscFunctionBeginUser;
   // Adams-Bashforth 2 with variable step; Euler on the first step.
   const PetscReal w = step_ > 0 ? dt / dt_prev_ : 0.0;
   const PetscReal a = 1.0 + 0.5 * w, b = -0.5 * w;
-  if (exchange) {
-    PetscCall(face_coefficients(dt, true, &face));
+  if (per_face) PetscCall(face_coefficients(dt, true, &face));
+  if (has_source_) {
     PetscCall(DMGlobalToLocalBegin(vector_dm_, source_, INSERT_VALUES, source_local_));
     PetscCall(DMGlobalToLocalEnd(vector_dm_, source_, INSERT_VALUES, source_local_));
     PetscCall(DMDAVecGetArrayDOFRead(vector_dm_, source_local_, &S));
   }
+  if (implicit_viscous_) {  // mu_local_ and u_local_ hold mu_eff and u^n from compute_rhs
+    PetscCall(DMDAVecGetArrayRead(grid_->cell_dm(), mu_local_, &mu.a));
+    PetscCall(viscous_solver_.update({mu_, nu_t_, rho_, eps_, has_drag_ ? drag_ : nullptr, dt},
+                                     mu, face));
+  }
   for (int c = 0; c < 3; ++c) {
     if (!active_[c]) continue;
-    View u, f, f_old;
-    PetscCall(DMDAVecGetArray(grid_->face_dm(c), u_[c], &u.a));
-    PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), rhs_[c], &f.a));
-    PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), rhs_old_[c], &f_old.a));
+    DM dm = grid_->face_dm(c);
+    View u, f, f_old, right, u_old;
+    PetscCall(DMDAVecGetArray(dm, u_[c], &u.a));
+    PetscCall(DMDAVecGetArrayRead(dm, rhs_[c], &f.a));
+    PetscCall(DMDAVecGetArrayRead(dm, rhs_old_[c], &f_old.a));
+    if (implicit_viscous_) {  // the right-hand side; u on the faces that are not predicted
+      PetscCall(VecCopy(u_[c], viscous_rhs_[c]));
+      PetscCall(DMDAVecGetArray(dm, viscous_rhs_[c], &right.a));
+    }
     const PetscReal g = gravity_[c];
     for_each(predictor_faces_[c], [&](const Index &p) {
       const PetscReal rate = a * f(p) + b * f_old(p) + g;
-      if (!exchange) {
+      if (!per_face) {
         u(p) += dt * rate;
         return;
       }
-      // eps_f rho_f (u* - u^n) / dt = eps_f rho_f rate + S_f + K_f (u^n - u*).
+      // eps_f rho_f (u* - u^n) / dt = eps_f rho_f rate + S_f + K_f (u^n - u*) [+ eps_f L u].
       const Index m = shifted(p, c, -1);
-      const PetscReal mass = face.mean(face.eps, p, c) * face.mean(face.rho, p, c);
-      const PetscReal source = 0.5 * (S[p[2]][p[1]][p[0]][c] + S[m[2]][m[1]][m[0]][c]);
+      const PetscReal eps_f = face.mean(face.eps, p, c), rho_f = face.mean(face.rho, p, c);
+      const PetscReal source = S ? 0.5 * (S[p[2]][p[1]][p[0]][c] + S[m[2]][m[1]][m[0]][c]) : 0.0;
       const PetscReal drag = face.drag.a ? face.mean(face.drag, p, c) : 0.0;
+      if (implicit_viscous_) {
+        right(p) = rho_f * (u(p) + dt * rate) + dt * (source + drag * u(p)) / eps_f;
+        return;
+      }
+      const PetscReal mass = eps_f * rho_f;
       u(p) = (mass * (u(p) + dt * rate) + dt * (source + drag * u(p))) / (mass + dt * drag);
     });
-    PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), rhs_old_[c], &f_old.a));
-    PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), rhs_[c], &f.a));
-    PetscCall(DMDAVecRestoreArray(grid_->face_dm(c), u_[c], &u.a));
+    if (implicit_viscous_) {
+      PetscCall(DMDAVecGetArrayRead(dm, u_local_[c], &u_old.a));
+      viscous_solver_.add_explicit_part(c, u_old, mu, dt, right);
+      PetscCall(DMDAVecRestoreArrayRead(dm, u_local_[c], &u_old.a));
+      PetscCall(DMDAVecRestoreArray(dm, viscous_rhs_[c], &right.a));
+    }
+    PetscCall(DMDAVecRestoreArrayRead(dm, rhs_old_[c], &f_old.a));
+    PetscCall(DMDAVecRestoreArrayRead(dm, rhs_[c], &f.a));
+    PetscCall(DMDAVecRestoreArray(dm, u_[c], &u.a));
+    if (implicit_viscous_) PetscCall(viscous_solver_.solve(c, viscous_rhs_[c], u_[c], step_ + 1));
     std::swap(rhs_[c], rhs_old_[c]);
   }
-  if (exchange) {
-    PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, source_local_, &S));
-    PetscCall(restore_face_coefficients(&face));
-  }
+  if (implicit_viscous_) PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), mu_local_, &mu.a));
+  if (has_source_) PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, source_local_, &S));
+  if (per_face) PetscCall(restore_face_coefficients(&face));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -58,9 +58,9 @@ PetscErrorCode PressureSolver::setup(const grid::Grid &grid) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode PressureSolver::stamp(Vec v, Stamp *s) {
+PetscErrorCode VecStamp::of(Vec v, VecStamp *s) {
   PetscFunctionBeginUser;
-  *s = Stamp{};
+  *s = VecStamp{};
   if (v) {
     PetscCall(PetscObjectGetId(reinterpret_cast<PetscObject>(v), &s->id));
     PetscCall(PetscObjectStateGet(reinterpret_cast<PetscObject>(v), &s->state));
@@ -69,11 +69,11 @@ PetscErrorCode PressureSolver::stamp(Vec v, Stamp *s) {
 }
 
 PetscErrorCode PressureSolver::update(const PoissonCoefficients &coefficients) {
-  Stamp rho, eps, drag;
+  VecStamp rho, eps, drag;
   PetscFunctionBeginUser;
-  PetscCall(stamp(coefficients.rho, &rho));
-  PetscCall(stamp(coefficients.eps, &eps));
-  PetscCall(stamp(coefficients.drag, &drag));
+  PetscCall(VecStamp::of(coefficients.rho, &rho));
+  PetscCall(VecStamp::of(coefficients.eps, &eps));
+  PetscCall(VecStamp::of(coefficients.drag, &drag));
   const PetscReal drag_dt = coefficients.drag ? coefficients.dt : 0.0;
   if (rho == rho_stamp_ && eps == eps_stamp_ && drag == drag_stamp_ && drag_dt == drag_dt_)
     PetscFunctionReturn(PETSC_SUCCESS);

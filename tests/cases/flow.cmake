@@ -44,6 +44,8 @@ talus_add_failure_test(NAME grid_wall_moving_through_itself ARGS -options_file $
                        -bc_ymax_velocity 1,1,0 MESSAGE "its y component \\(normal to the ymax side\\) must be 0")
 talus_add_failure_test(NAME flow_unknown_advection ARGS -options_file ${CAVITY} -flow_advection upwindish
                        MESSAGE "Option -flow_advection = 'upwindish' is not a valid choice; valid values: central, quick, van_leer")
+talus_add_failure_test(NAME flow_unknown_viscous ARGS -options_file ${CAVITY} -flow_viscous semi
+                       MESSAGE "Option -flow_viscous = 'semi' is not a valid choice; valid values: explicit, implicit")
 talus_add_failure_test(NAME flow_unknown_turbulence ARGS -options_file ${CAVITY} -turbulence_model kepsilon_typo
                        MESSAGE "Option -turbulence_model = 'kepsilon_typo' is not a valid choice; valid values: laminar, smagorinsky")
 talus_add_failure_test(NAME flow_cfl_above_one ARGS -options_file ${CAVITY} -cfl 1.5
@@ -59,18 +61,33 @@ talus_add_failure_test(NAME flow_poisson_diverged_stops_run ARGS -options_file $
                        -grid_cells 16,16,1 -pressure_ksp_max_it 1
                        MESSAGE "At step 1 the pressure Poisson solve \\(field phi\\) diverged: DIVERGED_ITS")
 
-# Taylor-Green vortex at three resolutions: observed order >= 1.8 (error table printed).
+# Taylor-Green vortex at three resolutions: observed order >= 1.8 (error table printed), with
+# the explicit and with the implicit (Crank-Nicolson) viscous term.
 set(TG ${CMAKE_SOURCE_DIR}/cases/taylor-green/taylor-green.opts)
-foreach(n 16 32 64)
-  talus_add_case(NAME taylor_green_n${n} ARGS -options_file ${TG} -grid_cells ${n},${n},1
-                 -progress_interval 1000 NP 2 LABELS verification)
+foreach(viscous explicit implicit)
+  set(tg_runs "")
+  foreach(n 16 32 64)
+    if(viscous STREQUAL "explicit")
+      set(run taylor_green_n${n})
+    else()
+      set(run taylor_green_implicit_n${n})
+    endif()
+    talus_add_case(NAME ${run} ARGS -options_file ${TG} -grid_cells ${n},${n},1
+                   -flow_viscous ${viscous} -progress_interval 1000 NP 2 LABELS verification)
+    list(APPEND tg_runs ${run})
+  endforeach()
+  if(viscous STREQUAL "explicit")
+    set(tg_check check.taylor_green_order)
+    set(tg_filter TaylorGreen.SecondOrderConvergence)
+  else()
+    set(tg_check check.taylor_green_implicit_order)
+    set(tg_filter TaylorGreen.ImplicitViscositySecondOrder)
+  endif()
+  add_test(NAME ${tg_check} COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=${tg_filter})
+  set_tests_properties(${tg_check} PROPERTIES
+                       ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}"
+                       LABELS verification FIXTURES_REQUIRED "${tg_runs}")
 endforeach()
-add_test(NAME check.taylor_green_order
-         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=TaylorGreen.*)
-set_tests_properties(check.taylor_green_order PROPERTIES
-                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}"
-                     LABELS verification
-                     FIXTURES_REQUIRED "taylor_green_n16;taylor_green_n32;taylor_green_n64")
 
 # Steady channel flows from rest, exact to the solver tolerance; two fluids at rest.
 talus_add_case(NAME poiseuille ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/poiseuille/poiseuille.opts
@@ -102,5 +119,17 @@ talus_add_failure_test(NAME discharge_and_velocity_both_given ARGS -options_file
                        -bc_xmin_velocity 1,0,0 MESSAGE "discharge, not both")
 talus_add_failure_test(NAME discharge_depth_above_box ARGS -options_file ${DISCHARGE}
                        -bc_xmin_depth 2 MESSAGE "Option -bc_xmin_depth = 2\\.? is out of range")
+# With -flow_viscous implicit at a fixed step 10x the explicit viscous limit (0.00234375 s on
+# these 8 cells across the channel): stable and still exact; the explicit term refuses that step.
+foreach(channel poiseuille couette)
+  talus_add_case(NAME ${channel}_implicit_dt10x
+                 ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/${channel}/${channel}.opts
+                 -flow_viscous implicit -dt 0.0234375 -progress_interval 100000
+                 NP 1 LABELS verification CHECK Channel.ExactProfile)
+endforeach()
+talus_add_failure_test(NAME flow_explicit_dt10x_viscous_limit
+                       ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/poiseuille/poiseuille.opts
+                       -dt 0.0234375
+                       MESSAGE "The fixed time step -dt 0.0234375 exceeds the viscous stability limit 0.00234375 s")
 talus_add_case(NAME two_layer ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/two-layer/two-layer.opts
                -progress_interval 100000 NP 2 LABELS verification CHECK TwoLayer.AtRestAndHydrostatic)

@@ -13,7 +13,10 @@
 //    alone) blows up, as it must;
 //  - BedPressureGradientIsTheDrag: plug flow through a fixed bed: dphi/dx = -K u / eps to 1e-9;
 //  - MomentumBalanceOneStep: the fluid momentum change over a step equals
-//    dt V sum_faces (S_f + K_f (u^n - u^{n+1})) to round-off (1e-12 relative).
+//    dt V sum_faces (S_f + K_f (u^n - u^{n+1})) to round-off (1e-12 relative), and to the
+//    viscous solver tolerance with -flow_viscous implicit (1e-11 relative).
+// The exchange tests run with both -flow_viscous explicit and implicit (K then sits in the
+// Crank-Nicolson operator).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -284,10 +287,14 @@ TEST(FlowPorous, StiffDragSteadyVelocity) {
   const PetscReal rho = 1000, eps = 0.5, g = 1, dt = 1e-3;
   const PetscReal K = 1e4 * rho / dt;  // K dt / rho = 1e4, K dt / (eps rho) = 2e4
   const double expected = eps * rho * g / K;
-  const double implicit = body_force_against_drag(K, dt, 10, false);
-  PetscPrintf(PETSC_COMM_WORLD, "stiff drag: u = %.15e, eps rho g / K = %.15e (rel. %.1e)\n",
-              implicit, expected, std::abs(implicit - expected) / expected);
-  EXPECT_NEAR(implicit, expected, 1e-12 * expected);
+  for (const char *viscous : {"explicit", "implicit"}) {
+    ScopedOptions v{{"-flow_viscous", viscous}};
+    const double implicit = body_force_against_drag(K, dt, 10, false);
+    PetscPrintf(PETSC_COMM_WORLD,
+                "stiff drag (%s viscosity): u = %.15e, eps rho g / K = %.15e (rel. %.1e)\n",
+                viscous, implicit, expected, std::abs(implicit - expected) / expected);
+    EXPECT_NEAR(implicit, expected, 1e-12 * expected) << viscous;
+  }
   const double explicit_speed = body_force_against_drag(K, dt, 4, true);
   PetscPrintf(PETSC_COMM_WORLD, "explicit exchange after 4 steps: |u| = %.2e m/s\n",
               explicit_speed);
@@ -296,28 +303,25 @@ TEST(FlowPorous, StiffDragSteadyVelocity) {
 
 // Plug flow U through a fixed bed (eps = 0.5, uniform K, S = -K u^n): the pressure gradient is
 // the drag, dphi/dx = -K u / eps, whatever K dt / (eps rho) (here 100): the projection carries K.
-TEST(FlowPorous, BedPressureGradientIsTheDrag) {
-  ScopedOptions o{{"-grid_cells", "16,4,1"},        {"-domain_length", "1,0.25,0.0625"},
-                  {"-bc_xmin", "inflow"},           {"-bc_xmin_velocity", "0.01,0,0"},
-                  {"-bc_xmax", "outflow"},          {"-bc_ymin", "slip"},
-                  {"-bc_ymax", "slip"},             {"-bc_zmin", "periodic"},
-                  {"-bc_zmax", "periodic"},         {"-gravity", "0,0,0"}};
+namespace {
+
+void bed_pressure_gradient() {
   const PetscReal eps = 0.5, rho = 1000, dt = 0.01, U = 0.01;
   const PetscReal K = 100 * eps * rho / dt;
   FluidOnGrid f;
-  ASSERT_EQ(f.setup(PETSC_COMM_WORLD), 0);
-  ASSERT_EQ(set_fraction(f, [&](const Vec3 &) { return eps; }), 0);
-  ASSERT_EQ(f.fluid.initialize(), 0);
+  EXPECT_EQ(f.setup(PETSC_COMM_WORLD), 0);
+  EXPECT_EQ(set_fraction(f, [&](const Vec3 &) { return eps; }), 0);
+  EXPECT_EQ(f.fluid.initialize(), 0);
   Vec source, coefficient, cell_velocity;
   DMCreateGlobalVector(f.fluid.vector_dm(), &source);
   DMCreateGlobalVector(f.fluid.vector_dm(), &cell_velocity);
   DMCreateGlobalVector(f.grid.cell_dm(), &coefficient);
   VecSet(coefficient, K);
   for (int n = 0; n < 3; ++n) {
-    ASSERT_EQ(f.fluid.cell_velocity(cell_velocity), 0);
+    EXPECT_EQ(f.fluid.cell_velocity(cell_velocity), 0);
     VecAXPBY(source, -K, 0.0, cell_velocity);
-    ASSERT_EQ(f.fluid.set_momentum_exchange(source, coefficient), 0);
-    ASSERT_EQ(f.fluid.step(dt), 0);
+    EXPECT_EQ(f.fluid.set_momentum_exchange(source, coefficient), 0);
+    EXPECT_EQ(f.fluid.step(dt), 0);
   }
   // The gradient between cells 4 and 11 (away from the inflow and outflow sides).
   Vec natural;
@@ -349,25 +353,37 @@ TEST(FlowPorous, BedPressureGradientIsTheDrag) {
   VecDestroy(&cell_velocity);
 }
 
-TEST(FlowPorous, MomentumBalanceOneStep) {
-  ScopedOptions o{{"-grid_cells", "6,5,4"},  {"-domain_length", "1,1,1"},
-                  {"-bc_xmin", "periodic"},  {"-bc_xmax", "periodic"},
-                  {"-bc_ymin", "periodic"},  {"-bc_ymax", "periodic"},
-                  {"-bc_zmin", "periodic"},  {"-bc_zmax", "periodic"},
-                  {"-gravity", "0,0,0"},     {"-fluid_rho", "1000"}};
+}  // namespace
+
+TEST(FlowPorous, BedPressureGradientIsTheDrag) {
+  ScopedOptions o{{"-grid_cells", "16,4,1"},        {"-domain_length", "1,0.25,0.0625"},
+                  {"-bc_xmin", "inflow"},           {"-bc_xmin_velocity", "0.01,0,0"},
+                  {"-bc_xmax", "outflow"},          {"-bc_ymin", "slip"},
+                  {"-bc_ymax", "slip"},             {"-bc_zmin", "periodic"},
+                  {"-bc_zmax", "periodic"},         {"-gravity", "0,0,0"}};
+  for (const char *viscous : {"explicit", "implicit"}) {
+    ScopedOptions v{{"-flow_viscous", viscous}};
+    bed_pressure_gradient();
+  }
+}
+
+namespace {
+
+// One step of a periodic flow with uniform eps and non-uniform S and K; `tolerance` relative.
+void momentum_balance_one_step(double tolerance) {
   const PetscReal rho = 1000, eps = 0.7, dt = 1e-3;
   FluidOnGrid f;
-  ASSERT_EQ(f.setup(PETSC_COMM_WORLD), 0);
+  EXPECT_EQ(f.setup(PETSC_COMM_WORLD), 0);
   const auto &g = f.grid;
-  ASSERT_EQ(set_fraction(f, [&](const Vec3 &) { return eps; }), 0);
+  EXPECT_EQ(set_fraction(f, [&](const Vec3 &) { return eps; }), 0);
   // Exactly divergence-free on the grid: each component is independent of its own coordinate.
-  ASSERT_EQ(f.fluid.set_velocity([](int c, const Vec3 &x) {
+  EXPECT_EQ(f.fluid.set_velocity([](int c, const Vec3 &x) {
     if (c == 0) return 0.1 * std::sin(two_pi * x[1]) * std::cos(two_pi * x[2]);
     if (c == 1) return 0.05 * std::cos(two_pi * x[0]) * std::sin(two_pi * x[2]);
     return 0.02 * std::sin(two_pi * x[0]) * std::sin(two_pi * x[1]);
   }),
             0);
-  ASSERT_EQ(f.fluid.initialize(), 0);
+  EXPECT_EQ(f.fluid.initialize(), 0);
   auto source = [](int c, const Vec3 &x) {
     return 50.0 * (c + 1) * std::sin(two_pi * (x[0] + 0.3 * c)) * std::cos(two_pi * x[1]) + 20.0;
   };
@@ -377,7 +393,7 @@ TEST(FlowPorous, MomentumBalanceOneStep) {
   Vec S, K;
   DMCreateGlobalVector(f.fluid.vector_dm(), &S);
   DMCreateGlobalVector(g.cell_dm(), &K);
-  ASSERT_EQ(f.fluid.set_cell_field(K, drag), 0);
+  EXPECT_EQ(f.fluid.set_cell_field(K, drag), 0);
   {
     PetscScalar ****s;
     Box cells;
@@ -388,13 +404,13 @@ TEST(FlowPorous, MomentumBalanceOneStep) {
     });
     DMDAVecRestoreArrayDOF(f.fluid.vector_dm(), S, &s);
   }
-  ASSERT_EQ(f.fluid.set_momentum_exchange(S, K), 0);
+  EXPECT_EQ(f.fluid.set_momentum_exchange(S, K), 0);
   std::array<Vec, 3> before;
   for (int c = 0; c < 3; ++c) {
     VecDuplicate(f.fluid.velocity()[c], &before[c]);
     VecCopy(f.fluid.velocity()[c], before[c]);
   }
-  ASSERT_EQ(f.fluid.step(dt), 0);
+  EXPECT_EQ(f.fluid.step(dt), 0);
   const double volume = g.cell_volume();
   for (int c = 0; c < 3; ++c) {
     View u_old, u_new;
@@ -419,11 +435,29 @@ TEST(FlowPorous, MomentumBalanceOneStep) {
     PetscPrintf(PETSC_COMM_WORLD,
                 "component %d: fluid momentum change %.15e, exchange %.15e N s (rel. %.1e)\n", c,
                 change, given, std::abs(change - given) / scale);
-    EXPECT_NEAR(change, given, 1e-12 * scale) << "component " << c;
+    EXPECT_NEAR(change, given, tolerance * scale) << "component " << c;
     VecDestroy(&before[c]);
   }
   VecDestroy(&S);
   VecDestroy(&K);
+}
+
+}  // namespace
+
+TEST(FlowPorous, MomentumBalanceOneStep) {
+  ScopedOptions o{{"-grid_cells", "6,5,4"},  {"-domain_length", "1,1,1"},
+                  {"-bc_xmin", "periodic"},  {"-bc_xmax", "periodic"},
+                  {"-bc_ymin", "periodic"},  {"-bc_ymax", "periodic"},
+                  {"-bc_zmin", "periodic"},  {"-bc_zmax", "periodic"},
+                  {"-gravity", "0,0,0"},     {"-fluid_rho", "1000"}};
+  {
+    ScopedOptions v{{"-flow_viscous", "explicit"}};
+    momentum_balance_one_step(1e-12);
+  }
+  {  // the Crank-Nicolson solve leaves its residual (rtol 1e-12) in the balance: 2e-14 measured
+    ScopedOptions v{{"-flow_viscous", "implicit"}};
+    momentum_balance_one_step(1e-11);
+  }
 }
 
 TEST(FlowPorous, FractionOutsideUnitIntervalIsRefused) {

@@ -36,14 +36,22 @@
 // fixes it. rho and mu are cell fields that may jump (1000:1); tau = mu_eff (grad u + grad u^T)
 // with mu_eff = mu + rho nu_t from the turbulence model.
 //
+// Viscous term (-flow_viscous): `explicit` (default) puts the whole of V in the AB2 terms;
+// `implicit` keeps only its transpose part there and takes div(mu_eff grad u_c) Crank-Nicolson
+// in one linear system per component, together with K (viscous_solver.hpp, KSP prefix
+// viscous_). Explicit stays the default: at the resolutions of the cases the step is set by the
+// advective CFL or the DEM, and the explicit step is cheaper (measured, README: flow options).
+//
 // Step limit (stable_step): advective dt <= cfl / sum_d(max|u_d| / h_d) (boundary speeds
-// included), viscous dt <= 3 / (16 nu_max sum_d 1/h_d^2): the AB2 bound dt lambda <= 1 on the
-// real axis for the diffusion eigenvalues, whose largest row sum is 16/3 / h^2 next to a wall
-// with the quadratic ghost (4 / h^2 inside). K sets no limit (implicit).
+// included); with explicit viscosity also dt <= 3 / (16 nu_max sum_d 1/h_d^2): the AB2 bound
+// dt lambda <= 1 on the real axis for the diffusion eigenvalues, whose largest row sum is
+// 16/3 / h^2 next to a wall with the quadratic ghost (4 / h^2 inside). Implicit viscosity and K
+// set no limit (Crank-Nicolson and backward Euler are A-stable).
 //
 // Options: -fluid_rho (1000 kg/m^3), -fluid_mu (1e-3 Pa s), -gravity gx,gy,gz (0,0,-9.81 m/s^2),
 // -channel_slope S (0: tilts gravity about y by atan S so that +x runs downhill), -cfl (0.5),
-// -flow_advection (central), -turbulence_model (laminar), -flow_debug_nan_step N (0 = off;
+// -flow_advection (central), -flow_viscous (explicit), -turbulence_model (laminar),
+// -flow_debug_nan_step N (0 = off;
 // a testing hook that writes a NaN into u after step N to show the guard stops the run).
 // A non-finite velocity or pressure after a step stops the run naming the step, the field and
 // the place (tests/cases/flow.cmake: bad_input.flow_nan_stops_run).
@@ -55,6 +63,7 @@
 
 #include "talus/flow/advection.hpp"
 #include "talus/flow/pressure.hpp"
+#include "talus/flow/viscous_solver.hpp"
 #include "talus/grid/grid.hpp"
 #include "talus/turbulence/model.hpp"
 
@@ -110,6 +119,10 @@ class Fluid {
   PetscReal divergence_max() const { return divergence_max_; }
   PetscReal kinetic_energy() const { return kinetic_energy_; }  // J, of the fluid: eps rho u^2/2
   PetscInt poisson_iterations() const { return pressure_.iterations(); }
+  // Iterations of the implicit viscous solves of the last step, summed over components (0 when
+  // explicit).
+  PetscInt viscous_iterations() const { return viscous_solver_.iterations(); }
+  bool implicit_viscosity() const { return implicit_viscous_; }
   PetscInt steps() const { return step_; }
 
  private:
@@ -135,8 +148,9 @@ class Fluid {
   std::unique_ptr<AdvectionScheme> advection_;
   std::unique_ptr<turbulence::Model> turbulence_;
   PressureSolver pressure_;
+  ViscousSolver viscous_solver_;  // set up with -flow_viscous implicit only
 
-  grid::Velocity u_{}, u_local_{}, rhs_{}, rhs_old_{};
+  grid::Velocity u_{}, u_local_{}, rhs_{}, rhs_old_{}, viscous_rhs_{};
   Vec phi_ = nullptr, rho_ = nullptr, mu_ = nullptr, nu_t_ = nullptr, mu_eff_ = nullptr;
   Vec nu_ = nullptr, div_ = nullptr, poisson_rhs_ = nullptr;
   Vec rho_local_ = nullptr, mu_local_ = nullptr, phi_local_ = nullptr;
@@ -155,6 +169,8 @@ class Fluid {
   PetscReal rho0_ = 1000.0, mu0_ = 1e-3, cfl_target_ = 0.5, channel_slope_ = 0.0;
   grid::Vec3 gravity_{0, 0, -9.81};
   std::string advection_name_ = "central", turbulence_name_ = "laminar";
+  std::string viscous_name_ = "explicit";
+  bool implicit_viscous_ = false;
   PetscInt debug_nan_step_ = 0;
 
   PetscInt step_ = 0;

@@ -45,6 +45,14 @@ struct FaceCoefficients {
   }
 };
 
+// The identity and state of a Vec (or of none), to notice that an operator's coefficient changed.
+struct VecStamp {
+  PetscObjectId id = 0;
+  PetscObjectState state = -1;
+  bool operator==(const VecStamp &) const = default;
+  static PetscErrorCode of(Vec v, VecStamp *s);
+};
+
 // The cell fields the Poisson operator depends on (global Vecs on the cell DMDA).
 struct PoissonCoefficients {
   Vec rho = nullptr, eps = nullptr;
@@ -69,13 +77,6 @@ class PressureSolver {
   PetscInt rebuilds() const { return rebuilds_; }
 
  private:
-  // The identity and state of a Vec, to notice that it changed.
-  struct Stamp {
-    PetscObjectId id = 0;
-    PetscObjectState state = -1;
-    bool operator==(const Stamp &) const = default;
-  };
-  static PetscErrorCode stamp(Vec v, Stamp *s);
   PetscErrorCode assemble(const PoissonCoefficients &coefficients);
 
   const grid::Grid *grid_ = nullptr;
@@ -83,7 +84,7 @@ class PressureSolver {
   Mat A_ = nullptr;
   KSP ksp_ = nullptr;
   MatNullSpace null_space_ = nullptr;
-  Stamp rho_stamp_{}, eps_stamp_{}, drag_stamp_{};
+  VecStamp rho_stamp_{}, eps_stamp_{}, drag_stamp_{};
   PetscReal drag_dt_ = -1.0;
   PetscInt iterations_ = 0;
   PetscInt rebuilds_ = 0;
