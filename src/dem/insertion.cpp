@@ -412,6 +412,15 @@ PetscErrorCode Insertion::step(ParticleStore *store, PetscReal t, PetscReal dt) 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+bool Insertion::due(PetscReal t, PetscReal dt) const {
+  const PetscReal end = t + dt * (1.0 - 1e-9);
+  const bool batch = batch_count_ > 0 && batches_done_ < batches_ &&
+                     batch_start_ + batches_done_ * batch_interval_ < end;
+  const bool feed = feed_rate_ > 0 && feed_owed_ + feed_rate_ * dt >= 1.0;
+  const bool freeze = !frozen_done_ && freeze_height_ > PETSC_MIN_REAL && freeze_time_ < end;
+  return batch || feed || freeze;
+}
+
 std::vector<PetscReal> Insertion::counters() const {
   std::vector<PetscReal> c = {static_cast<PetscReal>(next_id_), static_cast<PetscReal>(inserted_),
                               static_cast<PetscReal>(batches_done_), feed_owed_,

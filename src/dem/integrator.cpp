@@ -56,4 +56,25 @@ void drift(Bodies &b, PetscInt owned, PetscReal dt) {
   }
 }
 
+PetscReal drift_bound(const ParticleStore &store, PetscReal dt, const Vec3 &gravity) {
+  const Bodies &b = store.bodies();
+  PetscReal bound = 0.0;
+  for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
+    if (b.flags[i] & kFrozen) continue;
+    const Vec3 v = b.velocity[i] + 0.5 * dt * (b.force[i] / b.mass[i] + gravity);
+    PetscReal move = v.norm() * dt;
+    const BodyTemplate &t = store.body_template(b.template_index[i]);
+    if (t.sphere_count() > 1) {
+      PetscReal reach = 0.0;
+      for (const Vec3 &offset : t.sphere_offsets) reach = std::max(reach, offset.norm());
+      const Vec3 L = b.angular_momentum[i] + 0.5 * dt * b.torque[i];
+      move += 3.0 * dt * L.norm() / b.principal_moments[i].minCoeff() * reach * b.diameter[i];
+    }
+    bound = std::max(bound, move);
+  }
+  // Rounding of the kick and drift themselves.
+  return bound * (1.0 + 1e-9);
+}
+
 }  // namespace talus::dem
+

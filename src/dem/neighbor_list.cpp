@@ -23,6 +23,13 @@ inline std::size_t bucket_of(std::int64_t key, std::size_t mask) {
 inline bool has_history(const ContactHistory &h) {
   return h.tangential.squaredNorm() > 0 || h.rolling.squaredNorm() > 0;
 }
+// Saved and travelling pair history is oriented from the lower sphere key to the higher one;
+// the list orients a pair (first, second) by sphere index, which migration can reverse. The
+// springs are antisymmetric in the pair (relative displacement and rotation of i w.r.t. j), so
+// a reversed pair carries the negated history.
+inline ContactHistory oriented(const ContactHistory &h, bool reversed) {
+  return reversed ? ContactHistory{-h.tangential, -h.rolling} : h;
+}
 
 }  // namespace
 
@@ -32,8 +39,9 @@ void NeighborList::save_history(const ParticleStore &store) {
   for (std::size_t k = 0; k < first.size(); ++k) {
     if (!has_history(pair_history[k])) continue;
     SphereKey a = reference_keys_[first[k]], b = reference_keys_[second[k]];
-    if (b < a) std::swap(a, b);
-    saved_pairs_.push_back({a, b, pair_history[k]});
+    const bool reversed = b < a;
+    if (reversed) std::swap(a, b);
+    saved_pairs_.push_back({a, b, oriented(pair_history[k], reversed)});
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
     if (has_history(wall_history[k]))
@@ -61,8 +69,9 @@ void NeighborList::pack_history(std::span<const std::int64_t> ids, std::vector<P
   for (std::size_t k = 0; k < first.size(); ++k) {
     if (!has_history(pair_history[k])) continue;
     SphereKey a = reference_keys_[first[k]], b = reference_keys_[second[k]];
-    if (b < a) std::swap(a, b);
-    all.push_back({body_of(a), {a, b, pair_history[k]}});
+    const bool reversed = b < a;
+    if (reversed) std::swap(a, b);
+    all.push_back({body_of(a), {a, b, oriented(pair_history[k], reversed)}});
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
     if (has_history(wall_history[k])) {
@@ -227,9 +236,11 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
   for (PetscInt i = 0; i < n; ++i) reference_keys_[i] = sphere_key(b.id[s.body[i]], s.local[i]);
   for (std::size_t k = 0; k < first.size() && !saved_pairs_.empty(); ++k) {
     SavedHistory probe{reference_keys_[first[k]], reference_keys_[second[k]], {}};
-    if (probe.b < probe.a) std::swap(probe.a, probe.b);
+    const bool reversed = probe.b < probe.a;
+    if (reversed) std::swap(probe.a, probe.b);
     auto it = std::lower_bound(saved_pairs_.begin(), saved_pairs_.end(), probe);
-    if (it != saved_pairs_.end() && it->a == probe.a && it->b == probe.b) pair_history[k] = it->h;
+    if (it != saved_pairs_.end() && it->a == probe.a && it->b == probe.b)
+      pair_history[k] = oriented(it->h, reversed);
   }
 
   wall_sphere.clear();
@@ -273,6 +284,19 @@ bool NeighborList::stale(const ParticleStore &store,
   for (std::size_t i = 0; i < x.size(); ++i)
     if ((x[i] - reference_positions_[i]).squaredNorm() > allowed2) return true;
   return false;
+}
+
+PetscReal NeighborList::margin(const ParticleStore &store,
+                               const std::vector<std::unique_ptr<Wall>> &walls) const {
+  if (store.layout_version() != reference_layout_ || wall_reference_.size() != walls.size())
+    return -PETSC_MAX_REAL;
+  PetscReal wall_move = 0.0, move2 = 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    wall_move = std::max(wall_move, (walls[w]->origin() - wall_reference_[w]).norm());
+  const auto &x = store.spheres().position;
+  for (PetscInt i = 0; i < store.owned_spheres(); ++i)
+    move2 = std::max(move2, (x[i] - reference_positions_[i]).squaredNorm());
+  return 0.5 * skin_ - wall_move - std::sqrt(move2);
 }
 
 }  // namespace talus::dem

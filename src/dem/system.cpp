@@ -52,13 +52,6 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscReal DemSystem::skin() const {
-  const auto &r = particles_.spheres().radius;
-  PetscReal rmin = PETSC_MAX_REAL;
-  for (PetscReal x : r) rmin = std::min(rmin, x);
-  return r.empty() ? 0.0 : skin_fraction_ * rmin;
-}
-
 PetscErrorCode DemSystem::refresh_neighbors() {
   PetscFunctionBeginUser;
   if (neighbors_.stale(particles_, walls_)) PetscCall(neighbors_.build(particles_, walls_, skin()));
@@ -175,6 +168,13 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
 }
 
 PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
+  bool rebuild;
+  PetscFunctionBeginUser;
+  PetscCall(step_limit(0.0, info, &rebuild));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode DemSystem::step_limit(PetscReal dt, StepLimitInfo *info, bool *rebuild) {
   PetscFunctionBeginUser;
   *info = StepLimitInfo{};
   const Bodies &b = particles_.bodies();
@@ -204,15 +204,26 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   vmax = std::sqrt(vmax);
   PetscReal wall_speed = 0.0;
   for (const auto &w : walls_) wall_speed = std::max(wall_speed, w->velocity().norm());
-  // MPI_MIN of (r, m, -v): one reduction per step.
-  std::vector<PetscReal> reduce(2 * nm + 1);
+  // How far the coming drift may still go before some list is stale (parallel steps only):
+  // the margin left minus a bound of the drift, walls' motion included.
+  PetscReal room = PETSC_MAX_REAL;
+  if (after_drift_ && dt > 0) {
+    room = neighbors_.margin(particles_, walls_);
+    if (room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt, gravity_) + wall_speed * dt;
+  }
+  // MPI_MIN of (r, m, -v, room): one reduction per step, which also decides the rebuild.
+  std::vector<PetscReal> reduce(2 * nm + 2);
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
   std::copy(limit_mass_.begin(), limit_mass_.end(), reduce.begin() + nm);
   reduce[2 * nm] = -vmax;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 1, MPIU_REAL, MPI_MIN, comm_));
+  reduce[2 * nm + 1] = room;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 2, MPIU_REAL, MPI_MIN, comm_));
   const std::vector<PetscReal> rmin(reduce.begin(), reduce.begin() + nm);
   const std::vector<PetscReal> mmin(reduce.begin() + nm, reduce.begin() + 2 * nm);
   vmax = -reduce[2 * nm];
+  *rebuild = reduce[2 * nm + 1] < 0;
+  min_radius_ = PETSC_MAX_REAL;
+  for (PetscReal r : rmin) min_radius_ = std::min(min_radius_, r);
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
   auto consider = [&](int a, int c, PetscReal R, PetscReal m, PetscReal r_small) {
     const PetscReal tc = contact_->contact_time(materials_.pair(a, c), R, m, speed);
@@ -248,8 +259,9 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
 
 PetscErrorCode DemSystem::step(PetscReal dt) {
   StepLimitInfo limit;
+  bool rebuild = false;
   PetscFunctionBeginUser;
-  PetscCall(stable_step(&limit));
+  PetscCall(step_limit(dt, &limit, &rebuild));
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
              "(%s, sphere radius %g m, impact speed %g m/s: contact time %g s, Rayleigh time "
@@ -264,18 +276,25 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
     if (after_forces_) PetscCall(after_forces_());
   }
   Bodies &b = particles_.bodies();
-  const PetscInt owned = particles_.owned_bodies();
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  kick(b, owned, 0.5 * dt, gravity_);
-  drift(b, owned, dt);
+  kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
+  drift(b, particles_.owned_bodies(), dt);
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
-  if (after_drift_) PetscCall(after_drift_());
+  if (after_drift_) {
+    PetscCall(after_drift_(rebuild));
+    // The decision said no sphere could pass skin/2; should one have, the bound is wrong.
+    PetscCheck(rebuild || !neighbors_.stale(particles_, walls_), PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "DEM neighbour list stale after a step that the rebuild bound (drift_bound) "
+               "declared safe; this is a bug in the parallel DEM, please report it with the "
+               "options file.");
+  }
   PetscCall(compute_forces(dt));
   if (after_forces_) PetscCall(after_forces_());
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  kick(b, owned, 0.5 * dt, gravity_);
+  // Migration may have changed which bodies this rank owns.
+  kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

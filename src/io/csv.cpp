@@ -22,7 +22,9 @@ PetscErrorCode CsvWriter::open(MPI_Comm comm, const std::string &path,
     file_ = std::fopen(path.c_str(), append ? "a" : "w");
     PetscCheck(file_, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write %s (check -output_dir)",
                path.c_str());
-    if (!append) {
+    // Appending to a file that does not exist yet (a restart into a new -output_dir): header.
+    if (append) std::fseek(file_, 0, SEEK_END);
+    if (!append || std::ftell(file_) == 0) {
       for (std::size_t i = 0; i < columns.size(); ++i)
         std::fprintf(file_, "%s%s", i ? "," : "", columns[i].c_str());
       std::fprintf(file_, "\n");
@@ -38,7 +40,7 @@ PetscErrorCode CsvWriter::row(std::span<const PetscReal> values) {
              values.size(), columns_);
   if (file_) {
     for (std::size_t i = 0; i < values.size(); ++i)
-      std::fprintf(file_, "%s%.10g", i ? "," : "", (double)values[i]);
+      std::fprintf(file_, "%s%.17g", i ? "," : "", (double)values[i]);
     std::fprintf(file_, "\n");
     std::fflush(file_);
   }

@@ -56,16 +56,28 @@ PetscErrorCode DemExchange::reverse_sum(dem::ParticleStore &store) {
 }
 
 void connect(dem::DemSystem &system, DemExchange &exchange) {
-  auto after_drift = [&system, &exchange]() -> PetscErrorCode {
-    bool stale = false;
+  auto after_drift = [&system, &exchange](bool rebuild) -> PetscErrorCode {
     PetscFunctionBeginUser;
-    PetscCall(exchange.any_rank(system.neighbors().stale(system.particles(), system.walls()), &stale));
-    if (stale) PetscCall(exchange.rebuild(system.particles(), &system.contact_history(), exchange.stats().rebuilds + exchange.stats().refreshes));
-    else PetscCall(exchange.refresh(system.particles()));
+    if (rebuild) {
+      exchange.set_skin(system.skin());
+      PetscCall(exchange.rebuild(system.particles(), &system.contact_history(),
+                                 exchange.stats().rebuilds + exchange.stats().refreshes));
+    } else {
+      PetscCall(exchange.refresh(system.particles()));
+    }
     PetscFunctionReturn(PETSC_SUCCESS);
   };
   auto after_forces = [&system, &exchange]() -> PetscErrorCode { return exchange.reverse_sum(system.particles()); };
   system.set_exchange(after_drift, after_forces);
+}
+
+PetscErrorCode initial_rebuild(dem::DemSystem &system, DemExchange &exchange, PetscInt step) {
+  dem::StepLimitInfo limit;
+  PetscFunctionBeginUser;
+  PetscCall(system.stable_step(&limit));
+  exchange.set_skin(system.skin());
+  PetscCall(exchange.rebuild(system.particles(), &system.contact_history(), step));
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 }  // namespace talus::parallel

@@ -16,6 +16,7 @@
 // rolling sense of motion in +x), contact time from the crossings of zero overlap
 // (interpolated linearly within the step), SI units. Rebound values are those when the sphere
 // leaves the wall; the run's -t_final must cover the contact.
+// One rank only (a few spheres that never meet; more ranks are refused with a message).
 // Case: cases/verification/impact/impact.opts (Chung & Ooi Test 4). Checks:
 // tests/verification/impact_check.cpp.
 #include <cmath>
@@ -58,8 +59,13 @@ class ImpactScene final : public Scene {
     PetscCheck(dem_.walls().empty(), ctx.comm, PETSC_ERR_USER_INPUT,
                "The impact scene makes its own wall (the plane z = 0); remove -dem_walls");
     dem_.walls().push_back(dem::make_plane_wall("impact", wall, Vec3::Zero(), Vec3::UnitZ()));
-    PetscMPIInt rank;
-    PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
+    // A few independent spheres: nothing to share among ranks, so no halo is built.
+    PetscCheck(size == 1, ctx.comm, PETSC_ERR_USER_INPUT,
+               "The impact scene runs its %zu sphere(s) on one rank; run it with mpiexec -n 1 "
+               "(now %d ranks).",
+               angles.size(), (int)size);
     for (std::size_t k = 0; k < angles.size(); ++k) {
       Track t;
       t.angle = angles[k];
@@ -67,7 +73,6 @@ class ImpactScene final : public Scene {
       t.vn_in = -speed_ * std::cos(a);
       t.vt_in = speed_ * std::sin(a);
       tracks_.push_back(t);
-      if (rank != 0) continue;  // one copy of every sphere, on rank 0
       dem::NewBody nb;
       nb.id = static_cast<std::int64_t>(k);
       nb.material = particle;
@@ -132,9 +137,8 @@ class ImpactScene final : public Scene {
 
   PetscErrorCode finish(PetscReal t) override {
     PetscFunctionBeginUser;
-    // The spheres live on rank 0, which writes the table.
     for (const Track &tr : tracks_)
-      PetscCheck(tr.done || dem_.particles().owned_bodies() == 0, ctx_.comm, PETSC_ERR_USER_INPUT,
+      PetscCheck(tr.done, ctx_.comm, PETSC_ERR_USER_INPUT,
                  "The sphere at incidence %.2f deg is still touching the wall at t = %g s; raise "
                  "-t_final so the contact can end",
                  (double)tr.angle, (double)t);

@@ -9,20 +9,38 @@
 //
 // Options: -pour_count N, -pour_width L (m), -pour_height H (m), -pour_material NAME,
 //          -pour_wall_material NAME, -pour_settle_time t (s): the timing is split there into
-//          the pour+settle phase and the settled-bed phase, like the peer's two runs.
+//          the pour+settle phase and the settled-bed phase, like the peer's two runs;
+//          -pour_periodic_x: periodic in x instead of the two x walls.
 // Bulk packing fraction, as in.settle measures it: the volume of the bodies whose centre lies
 // in the core box 2 d from the side walls, 2 d above the floor and 3 d below the highest centre
 // (d = largest size class; 20, 20 and 30 mm in in.settle), over the core's volume; and the bed
 // fraction, all bodies over L^2 (z_max + d/2).
 // Output: pour.csv in -output_dir, one row: count, width, zmax, n_core, phi_core, phi_bed,
 // spheres, steps, seconds, sphere_steps_per_s, settle_steps, settle_seconds,
-// settled_sphere_steps_per_s, neighbor_builds (seconds: wall time of the steps, all ranks, insertion excluded);
+// settled_sphere_steps_per_s, neighbor_builds (halo rebuilds, each with a neighbour-list build;
+// seconds: wall time of the steps, slowest rank, insertion excluded);
 // and a line "RESULT ..." on stdout. Snapshots: spheres.xmf and bodies.xmf
 // (include/talus/dem/output.hpp).
-// Case: cases/pour/pour.opts. Tests: tests/cases/pour.cmake with tests/verification/pour_check.cpp.
-// Benchmark: tests/benchmarks/pour_benchmark.py.
+// Parallel runs (mpiexec -n N talus -options_file cases/pour/pour.opts): the box is split
+// among ranks by a DMDA of cells (-dem_decomposition_cell_size, include/talus/parallel/
+// decomposition.hpp), optionally balanced along an axis after the insertion
+// (-dem_balance_axis, -dem_balance_sphere_cost, balance.hpp); a body belongs to the rank whose
+// box holds its centre; the DEM step migrates, keeps a halo and sums ghost forces home
+// (dem_exchange.hpp). -pour_periodic_x makes x periodic (no x walls; bodies wrap, ghost images
+// shifted by L, also on one rank). Insertion: every rank draws the same bodies and keeps those
+// it owns. Snapshots, CSV files and checkpoints are collective. The time series adds the
+// total momentum; the progress line adds ghosts and halo rebuilds.
+// Checkpoint: the particles with their contact history (particle_checkpoint.hpp) and the
+// insertion's random state and counters; written right after a halo rebuild so that a
+// restart on the same rank count continues bit for bit. Not with -dem_outlet_boxes (the
+// removal counters are not saved yet).
+// Case: cases/pour/pour.opts. Tests: tests/cases/pour.cmake with tests/verification/pour_check.cpp;
+// parallel: tests/cases/parallel.cmake with tests/verification/parallel_pour_check.cpp.
+// Benchmark: tests/benchmarks/pour_benchmark.py, tests/benchmarks/parallel_pour_benchmark.py.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <numeric>
 
 #include "talus/core/options.hpp"
 #include "talus/dem/insertion.hpp"
@@ -30,6 +48,9 @@
 #include "talus/dem/removal.hpp"
 #include "talus/dem/system.hpp"
 #include "talus/io/csv.hpp"
+#include "talus/parallel/balance.hpp"
+#include "talus/parallel/dem_exchange.hpp"
+#include "talus/parallel/particle_checkpoint.hpp"
 #include "talus/scene/dem_step_limit.hpp"
 #include "talus/scene/scene.hpp"
 
@@ -63,6 +84,8 @@ class PourScene final : public Scene {
     PetscCall(opt::real(PetscOptionsObject, "-pour_settle_time",
                         "Time splitting the timing into pour+settle and settled-bed phases (s)",
                         settle_time_, &settle_time_, opt::NonNegative));
+    PetscCall(opt::boolean(PetscOptionsObject, "-pour_periodic_x",
+                           "Periodic in x instead of the two x walls", periodic_x_, &periodic_x_));
     PetscOptionsEnd();
     PetscCheck(dem_.walls().empty(), ctx.comm, PETSC_ERR_USER_INPUT,
                "The pour scene builds its own box walls from -pour_width and -pour_height; "
@@ -71,18 +94,32 @@ class PourScene final : public Scene {
     const int wall = dem_.materials().index(wall_material);
     const PetscReal h = 0.5 * width_;
     auto &walls = dem_.walls();
-    walls.push_back(dem::make_plane_wall("x_low", wall, Vec3(-h, 0, 0), Vec3::UnitX()));
-    walls.push_back(dem::make_plane_wall("x_high", wall, Vec3(h, 0, 0), -Vec3::UnitX()));
+    if (!periodic_x_) {
+      walls.push_back(dem::make_plane_wall("x_low", wall, Vec3(-h, 0, 0), Vec3::UnitX()));
+      walls.push_back(dem::make_plane_wall("x_high", wall, Vec3(h, 0, 0), -Vec3::UnitX()));
+    }
     walls.push_back(dem::make_plane_wall("y_low", wall, Vec3(0, -h, 0), Vec3::UnitY()));
     walls.push_back(dem::make_plane_wall("y_high", wall, Vec3(0, h, 0), -Vec3::UnitY()));
     walls.push_back(dem::make_plane_wall("floor", wall, Vec3(0, 0, 0), Vec3::UnitZ()));
     walls.push_back(dem::make_plane_wall("lid", wall, Vec3(0, 0, height_), -Vec3::UnitZ()));
     domain_ = Box{Vec3(-h, -h, 0), Vec3(h, h, height_)};
+    PetscCall(decomposition_.setup_box(ctx.comm, domain_.lo, domain_.hi - domain_.lo,
+                                       {(bool)periodic_x_, false, false}));
+    PetscCall(parallel::read_balance_options(ctx.comm, &balance_));
+    PetscCall(exchange_.setup(decomposition_));
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+    insertion_.set_owner([this, rank](const Vec3 &x) {
+      return decomposition_.owner(decomposition_.wrap(x)) == rank;
+    });
 
     auto &particles = dem_.particles();
     PetscCall(insertion_.setup(ctx.comm, &particles, body_material,
                                dem_.materials().material(body_material).density));
-    PetscCall(removal_.setup(ctx.comm, insertion_.sizes(), domain_, ctx.output_dir));
+    // Along a periodic x, bodies are anywhere between two halo rebuilds (they wrap at them).
+    Box may_be = domain_;
+    if (periodic_x_) may_be.lo.x() = -PETSC_MAX_REAL, may_be.hi.x() = PETSC_MAX_REAL;
+    PetscCall(removal_.setup(ctx.comm, insertion_.sizes(), may_be, ctx.output_dir));
     const PetscReal a = insertion_.max_bounding_radius();
     const Box region{Vec3(-h + a, -h + a, a), Vec3(h - a, h - a, height_ - 2 * a)};
     PetscCheck(!region.empty(), ctx.comm, PETSC_ERR_USER_INPUT,
@@ -97,6 +134,9 @@ class PourScene final : public Scene {
                "raise -dem_insert_max_attempts.",
                placed, count_, (double)(region.hi - region.lo).x(),
                (double)(region.hi - region.lo).y(), (double)(region.hi - region.lo).z());
+    PetscCall(parallel::rebalance(decomposition_, particles, balance_));
+    PetscCall(parallel::initial_rebuild(dem_, exchange_, 0));
+    parallel::connect(dem_, exchange_);
     PetscCall(snapshots_.setup(ctx.comm, ctx.output_dir));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -107,8 +147,12 @@ class PourScene final : public Scene {
     PetscFunctionBeginUser;
     const double start = MPI_Wtime();
     auto &particles = dem_.particles();
+    // New or removed bodies need the ghosts out of the store; the changed layout makes the
+    // next DEM step rebuild the halo on every rank.
+    if (insertion_.due(t, dt)) particles.clear_ghosts();
     PetscCall(insertion_.step(&particles, t, dt));
     PetscCall(dem_.step(dt));
+    if (any_in_outlet()) particles.clear_ghosts();
     PetscCall(removal_.step(&particles, t + dt));
     PetscCall(dem::check_body_count(ctx_.comm, particles, insertion_.inserted(),
                                     removal_.removed(), t + dt));
@@ -123,29 +167,36 @@ class PourScene final : public Scene {
   }
 
   std::vector<std::string> series_columns() const override {
-    return {"bodies", "kinetic_energy", "sphere_contacts", "wall_contacts", "max_overlap"};
+    return {"bodies",      "kinetic_energy", "sphere_contacts", "wall_contacts",
+            "max_overlap", "momentum_x",     "momentum_y",      "momentum_z"};
   }
   PetscErrorCode series_values(std::vector<PetscReal> *values) override {
     PetscFunctionBeginUser;
     const auto &s = dem_.contact_stats();
-    PetscReal sum[4] = {(PetscReal)dem_.particles().owned_bodies(), dem_.kinetic_energy(),
-                        (PetscReal)s.sphere_contacts, (PetscReal)s.wall_contacts};
+    const auto &b = dem_.particles().bodies();
+    PetscReal sum[7] = {(PetscReal)dem_.particles().owned_bodies(), dem_.kinetic_energy(),
+                        (PetscReal)s.sphere_contacts, (PetscReal)s.wall_contacts, 0, 0, 0};
+    for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
+      for (int d = 0; d < 3; ++d) sum[4 + d] += b.mass[i] * b.velocity[i][d];
     PetscReal overlap = s.max_overlap;
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 7, MPIU_REAL, MPI_SUM, ctx_.comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overlap, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
     values->assign(sum, sum + 4);
     values->push_back(overlap);
+    values->insert(values->end(), sum + 4, sum + 7);
     last_ke_ = sum[1];
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode progress(std::string *line) override {
     char text[200];
     PetscFunctionBeginUser;
+    PetscInt ghosts = exchange_.halo().stats().ghost_spheres;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPIU_INT, MPI_SUM, ctx_.comm));
     std::snprintf(text, sizeof text,
-                  "bodies %" PetscInt_FMT "  KE %.3e J  neighbour builds %" PetscInt_FMT
-                  "  %.3g Msphere-steps/s",
+                  "bodies %" PetscInt_FMT "  KE %.3e J  halo rebuilds %" PetscInt_FMT
+                  "  ghost spheres %" PetscInt_FMT "  %.3g Msphere-steps/s",
                   insertion_.inserted() - removal_.removed(), (double)last_ke_,
-                  dem_.neighbors().builds(),
+                  exchange_.stats().rebuilds, ghosts,
                   1e-6 * (pour_.rate() > 0 && settled_.steps == 0 ? pour_.rate() : settled_.rate()));
     *line = text;
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -157,9 +208,51 @@ class PourScene final : public Scene {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
+  bool supports_checkpoint() const override { return removal_.outlets().empty(); }
+  std::string checkpoint_signature() const override {
+    char text[160];
+    std::snprintf(text, sizeof text, "pour width=%.17g height=%.17g periodic_x=%d",
+                  (double)width_, (double)height_, (int)periodic_x_);
+    return text;
+  }
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
+    PetscFunctionBeginUser;
+    // After a migration and halo rebuild every body is on its owner in a canonical order,
+    // the state a restarted run re-creates (load_checkpoint); so continuing is bit-identical.
+    PetscCall(parallel::initial_rebuild(dem_, exchange_, -1));
+    PetscCall(parallel::save_particles(hdf5, dem_.particles(), &dem_.contact_history(), extras()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
+    auto &particles = dem_.particles();
+    PetscFunctionBeginUser;
+    // Set-up made the initial bodies: the checkpoint replaces them.
+    particles.clear_ghosts();
+    std::vector<PetscInt> all(particles.owned_bodies());
+    std::iota(all.begin(), all.end(), PetscInt(0));
+    const std::vector<std::int64_t> ids(particles.bodies().id.begin(),
+                                        particles.bodies().id.begin() + particles.owned_bodies());
+    PetscCall(dem_.contact_history().erase(ids));
+    PetscCall(particles.remove_bodies(all));
+    parallel::ParticleExtras saved;
+    PetscCall(parallel::load_particles(hdf5, decomposition_, particles, &dem_.contact_history(), &saved));
+    PetscCall(insertion_.restore(std::string(reinterpret_cast<const char *>(saved.rank_state.data()),
+                                             saved.rank_state.size()),
+                                 saved.counters));
+    PetscCall(parallel::initial_rebuild(dem_, exchange_, -1));
+    dem_.forces_restored();
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
   PetscErrorCode finish(PetscReal t) override {
     PetscFunctionBeginUser;
     PetscCall(removal_.finish(t));
+    PetscReal imbalance;
+    PetscCall(parallel::work_imbalance(decomposition_, dem_.particles(), balance_.sphere_cost, &imbalance));
+    PetscCall(PetscPrintf(ctx_.comm,
+                          "DEM work imbalance at the end (max/mean over %d ranks, sphere cost %.3g "
+                          "cells): %.3f\n",
+                          (int)decomposition_.size(), (double)balance_.sphere_cost, (double)imbalance));
     const auto &b = dem_.particles().bodies();
     const PetscInt owned = dem_.particles().owned_bodies();
     const auto &d = insertion_.sizes().diameters;
@@ -200,7 +293,7 @@ class PourScene final : public Scene {
         {{(PetscReal)(insertion_.inserted() - removal_.removed())}, {width_}, {zmax}, {sums[0]},
          {phi_core}, {phi_bed}, {spheres}, {steps}, {seconds[0]}, {rate},
          {(PetscReal)settled_.steps}, {seconds[1]}, {settled_rate},
-         {(PetscReal)dem_.neighbors().builds()}}));
+         {(PetscReal)exchange_.stats().rebuilds}}));
     PetscCall(PetscPrintf(ctx_.comm,
                           "RESULT N=%" PetscInt_FMT " L=%g spheres=%g zmax=%.6g ncore=%g "
                           "phi_core=%.6g phi_bed=%.6g steps=%g seconds=%.4g "
@@ -221,7 +314,31 @@ class PourScene final : public Scene {
     double rate() const { return seconds > 0 ? sphere_steps / seconds : 0.0; }
   };
 
+  // Checkpointed besides the bodies: the insertion's random state (the same on every rank)
+  // and counters.
+  parallel::ParticleExtras extras() const {
+    parallel::ParticleExtras e;
+    const std::string state = insertion_.random_state();
+    e.rank_state.resize(state.size());
+    std::memcpy(e.rank_state.data(), state.data(), state.size());
+    e.counters = insertion_.counters();
+    return e;
+  }
+  // Whether an owned body is inside an outlet (the removal then needs the ghosts cleared).
+  bool any_in_outlet() const {
+    const auto &b = dem_.particles().bodies();
+    for (const Box &o : removal_.outlets())
+      for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
+        if (o.contains(b.position[i])) return true;
+    return false;
+  }
+
   RunContext ctx_;
+  // Declared before the DEM system: its exchange hooks refer to these.
+  parallel::Decomposition decomposition_;
+  parallel::DemExchange exchange_;
+  parallel::BalanceOptions balance_;
+  PetscBool periodic_x_ = PETSC_FALSE;
   dem::DemSystem dem_;
   dem::Insertion insertion_;
   dem::Removal removal_;

@@ -89,6 +89,9 @@ class Insertion {
   // Batches due and the feed owed in [t, t + dt), and the freezing at -dem_freeze_time.
   // Call at the start of a step, with ghosts cleared. Collective.
   PetscErrorCode step(ParticleStore *store, PetscReal t, PetscReal dt);
+  // Whether step(t, dt) will insert, feed or freeze anything (the same on every rank): a
+  // parallel scene clears its ghosts before such a step and rebuilds its halo after it.
+  bool due(PetscReal t, PetscReal dt) const;
   // Places up to `count` bodies in `region` with `velocity`; `placed` (same on all ranks) says
   // how many fitted. Collective.
   PetscErrorCode insert(ParticleStore *store, const Box &region, PetscInt count,

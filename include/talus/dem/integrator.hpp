@@ -21,6 +21,13 @@ namespace talus::dem {
 void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity);
 // x += dt v and the free-rotor drift of the orientation, for owned bodies that are not frozen.
 void drift(Bodies &bodies, PetscInt owned, PetscReal dt);
+// An upper bound on how far any sphere of the owned bodies moves in the next kick(dt/2) +
+// drift(dt) with the forces now in the rows: |v + dt/2 (F/m + g)| dt for the centre, plus
+// for clumps the chord of the rotation, at most 3 dt |L + dt/2 T| / I_min times the distance
+// of the farthest sphere centre (the five pieces of the free-rotor drift turn by at most
+// |L|/I_min times dt/2, dt/2, dt, dt/2, dt/2). Lets parallel runs decide the neighbour-list
+// rebuild before the drift (DemSystem::step). Covered by tests/mpi/parallel_fast_body_test.cpp.
+PetscReal drift_bound(const ParticleStore &store, PetscReal dt, const Vec3 &gravity);
 // One free-rotor drift of orientation q (body -> world) with world angular momentum L and
 // principal moments I.
 void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt);

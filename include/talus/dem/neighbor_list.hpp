@@ -39,6 +39,12 @@ class NeighborList {
   // True when the list must be rebuilt before the next force evaluation: a sphere moved more
   // than skin/2 (walls' translation included), or spheres were added, removed or exchanged.
   bool stale(const ParticleStore &store, const std::vector<std::unique_ptr<Wall>> &walls) const;
+  // How much farther every owned sphere may still move before the list is stale: skin/2 minus
+  // the largest wall translation and the largest owned-sphere displacement since the build;
+  // -PETSC_MAX_REAL when spheres were added, removed or exchanged. Parallel runs reduce it
+  // over ranks to decide the rebuild globally (DemSystem::step); ghosts are left out (their
+  // owners account for them).
+  PetscReal margin(const ParticleStore &store, const std::vector<std::unique_ptr<Wall>> &walls) const;
   PetscInt builds() const { return builds_; }
 
   // Contact history travelling with bodies (migration, checkpoints): fixed-size records that
@@ -46,7 +52,8 @@ class NeighborList {
   // sphere-wall record to the sphere's body. Records of bodies not (or no longer) here are
   // kept until the next build matches them.
   struct HistoryRecord {
-    SphereKey a, b;  // sphere keys, a < b; for a wall: a = sphere, b = kWallKey | wall index
+    SphereKey a, b;  // sphere keys, a < b, history oriented from a to b; for a wall: a = sphere,
+                     // b = kWallKey | wall index
     ContactHistory h;
   };
   static constexpr SphereKey kWallKey = SphereKey(1) << 63;

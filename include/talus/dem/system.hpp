@@ -71,14 +71,30 @@ class DemSystem {
   // the tangential and rolling springs (0: evaluate without advancing them).
   PetscErrorCode compute_forces(PetscReal dt);
 
-  // Parallel runs: `after_drift` runs once bodies have moved, before contacts are evaluated
-  // (halo update, migration); `after_forces` after every contact pass (reverse sum of ghost
-  // forces). Both unset on one rank.
+  // Parallel runs: `after_drift(rebuild)` runs once bodies have moved, before contacts are
+  // evaluated: with rebuild true it migrates bodies and builds a new halo (the neighbour list
+  // then rebuilds because the layout changed), else it refreshes the ghosts; `after_forces`
+  // runs after every contact pass (reverse sum of ghost forces). Both unset: one rank, no
+  // periodic images.
+  // The rebuild decision is global and costs no message of its own: before the drift every
+  // rank bounds how far its spheres will have moved (NeighborList::margin - drift_bound), and
+  // the minimum over ranks travels in the reduction of the step limit that step() does
+  // anyway; rebuild is true on every rank when some sphere could pass skin/2 or some rank's
+  // layout changed. Should a rank find its list stale after a refresh, the bound was wrong and
+  // the run stops (a bug, never a missed contact).
+  using DriftHook = std::function<PetscErrorCode(bool rebuild)>;
   using Hook = std::function<PetscErrorCode()>;
-  void set_exchange(Hook after_drift, Hook after_forces) {
+  void set_exchange(DriftHook after_drift, Hook after_forces) {
     after_drift_ = std::move(after_drift);
     after_forces_ = std::move(after_forces);
   }
+  // The Verlet skin: -dem_skin_fraction times the smallest sphere radius of ALL ranks (known
+  // after stable_step(); 0 before any sphere exists), so every rank builds with one skin.
+  PetscReal skin() const { return skin_fraction_ * (min_radius_ == PETSC_MAX_REAL ? 0.0 : min_radius_); }
+  // A restarted run whose body rows hold the forces of the last evaluation (checkpoints
+  // carry them): the next step kicks with them instead of re-evaluating at dt = 0, so the
+  // continued run is bit-identical to the uninterrupted one.
+  void forces_restored() { forces_ready_ = true; }
   // The contact history, for migration and checkpoints.
   parallel::BodyAttachment &contact_history() { return history_; }
 
@@ -89,7 +105,8 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
-  PetscReal skin() const;
+  // stable_step with, for dt > 0, the global rebuild decision of the coming drift.
+  PetscErrorCode step_limit(PetscReal dt, StepLimitInfo *info, bool *rebuild);
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   ParticleStore particles_;
@@ -100,7 +117,9 @@ class DemSystem {
   std::unique_ptr<CohesionModel> cohesion_;
   NeighborList neighbors_;
   ContactHistoryAttachment history_{neighbors_};
-  Hook after_drift_, after_forces_;
+  DriftHook after_drift_;
+  Hook after_forces_;
+  PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)

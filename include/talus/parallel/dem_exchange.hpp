@@ -1,16 +1,18 @@
-// The parallel side of one DEM step, in three calls, for the DEM system's step loop:
+// The parallel side of one DEM step, in three calls, for the DEM system's step loop
+// (DemSystem::step, through connect()):
 //
-//   drift bodies; store.update_owned_spheres();
-//   if (exchange.any_rank(neighbors.stale(...)))         // collective decision
-//     exchange.rebuild(store, history, step), neighbors.build(...);   // migrate + new halo
-//   else exchange.refresh(store);                          // ghosts follow their owners
+//   kick; drift bodies; store.update_owned_spheres();
+//   if (rebuild)      // global decision, carried by the step-limit reduction (system.hpp)
+//     exchange.rebuild(store, history, step);   // migrate + new halo; the list rebuilds
+//   else exchange.refresh(store);                 // ghosts follow their owners
 //   contact pass over pairs with parallel::computes_contact(...);
-//   exchange.reverse_sum(store);                           // ghost forces home
+//   exchange.reverse_sum(store);                  // ghost forces home
 //   kick;
 //
 // The halo cutoff is re-derived at each rebuild from the largest body (halo.hpp), the skin
-// of the neighbour list and the coupling kernel width. Statistics (ghosts, bytes sent per
-// step, migrations) feed the progress line and the benchmark.
+// of the neighbour list (the DEM's global skin, set with set_skin before each rebuild) and
+// the coupling kernel width. Statistics (ghosts, bytes sent per step, migrations) feed the
+// progress line and the benchmark.
 //
 // Options:
 //   -dem_halo_kernel_width w   extra halo width for the coupling kernel (m), >= 0, default 0
@@ -37,7 +39,10 @@ struct ExchangeStats {
 class DemExchange {
  public:
   // `decomposition` must outlive this object. `skin` is the neighbour-list skin (m).
-  PetscErrorCode setup(const Decomposition &decomposition, PetscReal skin);
+  PetscErrorCode setup(const Decomposition &decomposition, PetscReal skin = 0.0);
+  // The neighbour-list skin the next rebuild's cutoff covers (m, >= 0, the same on every rank).
+  void set_skin(PetscReal skin) { skin_ = skin; }
+  PetscReal skin() const { return skin_; }
   // Collective: true on every rank when `local` is true on some rank.
   PetscErrorCode any_rank(bool local, bool *global) const;
   // Collective: clears ghosts, migrates (with `history`, null on every rank or on none), and
@@ -57,10 +62,13 @@ class DemExchange {
 };
 
 // Installs the two exchange hooks of a DEM system (DemSystem::set_exchange): after the drift,
-// a rebuild when the neighbour list of any rank is stale (migration with the system's contact
-// history, new halo; the list then rebuilds because the store layout changed), else a
-// refresh; after every contact pass, the reverse sum. Call exchange.rebuild(...) once after
-// the initial insertion. `exchange` must outlive the system's steps.
+// a rebuild when the system decided one (migration with the system's contact history, new
+// halo with the system's current skin; the list then rebuilds because the store layout
+// changed), else a refresh; after every contact pass, the reverse sum. `exchange` must outlive
+// the system's steps.
 void connect(dem::DemSystem &system, DemExchange &exchange);
+// Collective: the first halo of a system (after the initial insertion or a restart): the
+// system's step limit (which makes its global skin known), then a rebuild with that skin.
+PetscErrorCode initial_rebuild(dem::DemSystem &system, DemExchange &exchange, PetscInt step);
 
 }  // namespace talus::parallel

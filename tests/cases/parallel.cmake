@@ -1,0 +1,118 @@
+# The pour scene run distributed (issue 4; src/scene/pour.cpp, src/parallel): small pours at
+# 1, 2, 3 and 4 ranks (oversubscribed) compared with the one-rank run, restarts, refusals.
+# Checks: tests/verification/parallel_pour_check.cpp. Each run takes a few seconds.
+set(TALUS_DIR ${CMAKE_SOURCE_DIR})
+set(_pour_base -options_file ${TALUS_DIR}/cases/pour/pour.opts -progress_interval 100000)
+# 60 spheres poured, then a batch of 25 thrown in at (2, 0, -1.5) m/s at t = 5 ms (insertion
+# during the run on the owning ranks, migration, periodic crossings, sphere and wall contacts
+# from the first steps on).
+set(_pour_small ${_pour_base} -pour_count 60 -pour_width 0.06 -pour_height 0.12
+    -dem_insert_box -0.03,-0.03,0.09,0.03,0.03,0.118 -dem_insert_count 25
+    -dem_insert_start 0.005 -dem_insert_velocity 2,0,-1.5 -t_final 0.04)
+# 40 + 15 blocky and elongated clumps, periodic in x.
+set(_pour_clumps ${_pour_base} -pour_count 40 -pour_width 0.08 -pour_height 0.12
+    -dem_size_diameters 0.012
+    -dem_shapes ${TALUS_DIR}/cases/shapes/blocky.shape,${TALUS_DIR}/cases/shapes/elongated.shape
+    -dem_insert_box -0.04,-0.04,0.085,0.04,0.04,0.118 -dem_insert_count 15
+    -dem_insert_start 0.005 -dem_insert_velocity 2,0,-1.5 -t_final 0.06 -pour_periodic_x)
+
+# talus_parallel_run(NAME n NP p OUT dir [REQUIRES fixtures...] ARGS talus-args...)
+function(talus_parallel_run)
+  cmake_parse_arguments(T "" "NAME;NP;OUT" "REQUIRES;ARGS" ${ARGN})
+  add_test(NAME case.${T_NAME}
+           COMMAND ${TALUS_MPIEXEC} ${TALUS_MPI_FLAGS} -n ${T_NP} $<TARGET_FILE:talus> ${T_ARGS}
+                   -output_dir ${T_OUT})
+  set_tests_properties(case.${T_NAME} PROPERTIES ENVIRONMENT "${TALUS_TEST_ENV}" LABELS mpi
+                       TIMEOUT 300 PROCESSORS ${T_NP} FIXTURES_SETUP ${T_NAME}
+                       FIXTURES_REQUIRED "${T_REQUIRES}")
+endfunction()
+# talus_parallel_check(NAME n FILTER gtest-filter OUT dir REFERENCE dir REQUIRES fixtures...
+#                      [ENV more-env...])
+function(talus_parallel_check)
+  cmake_parse_arguments(T "" "NAME;FILTER;OUT;REFERENCE" "REQUIRES;ENV" ${ARGN})
+  add_test(NAME check.${T_NAME} COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=${T_FILTER})
+  set_tests_properties(check.${T_NAME} PROPERTIES
+                       ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${T_OUT};TALUS_REFERENCE=${T_REFERENCE};${T_ENV}"
+                       LABELS mpi FIXTURES_REQUIRED "${T_REQUIRES}")
+endfunction()
+
+# Closed box, periodic in x, clumps: N ranks against one rank, step by step.
+foreach(variant closed periodic clumps)
+  if(variant STREQUAL "closed")
+    set(args ${_pour_small})
+    set(steps 800)
+  elseif(variant STREQUAL "periodic")
+    set(args ${_pour_small} -pour_periodic_x)
+    set(steps 800)
+  else()
+    set(args ${_pour_clumps})
+    set(steps 1200)
+  endif()
+  foreach(np 1 2 3 4)
+    talus_parallel_run(NAME parallel_pour_${variant}.np${np} NP ${np}
+                       OUT ${TALUS_TEST_OUTPUT}/parallel_pour_${variant}.np${np} ARGS ${args})
+    if(np GREATER 1)
+      talus_parallel_check(NAME parallel_pour_${variant}.np${np} FILTER ParallelPourCheck.MatchesOneRank
+                           OUT ${TALUS_TEST_OUTPUT}/parallel_pour_${variant}.np${np}
+                           REFERENCE ${TALUS_TEST_OUTPUT}/parallel_pour_${variant}.np1
+                           REQUIRES parallel_pour_${variant}.np1 parallel_pour_${variant}.np${np}
+                           ENV TALUS_COMPARE_STEPS=${steps})
+    endif()
+  endforeach()
+endforeach()
+
+# Restart: run to T = 40 ms writing checkpoints every 20 ms, against a run stopped after the
+# 400 steps to 20 ms (-max_steps: -t_final 0.02 would shorten the last step to land on 20 ms
+# exactly, another trajectory) continued with -restart to 40 ms (same rank count:
+# bit-identical), and continued on other rank counts.
+set(_restart ${_pour_small} -pour_periodic_x -checkpoint_interval 0.02)
+foreach(np 2 3)
+  set(out ${TALUS_TEST_OUTPUT}/parallel_restart.np${np})
+  talus_parallel_run(NAME parallel_restart_full.np${np} NP ${np} OUT ${out}/full ARGS ${_restart})
+  talus_parallel_run(NAME parallel_restart_half.np${np} NP ${np} OUT ${out}/split
+                     ARGS ${_restart} -max_steps 400 -checkpoint_file ${out}/half.h5)
+  talus_parallel_run(NAME parallel_restart_continue.np${np} NP ${np} OUT ${out}/split
+                     REQUIRES parallel_restart_half.np${np} ARGS ${_restart} -restart ${out}/half.h5)
+  talus_parallel_check(NAME parallel_restart.np${np} FILTER ParallelPourCheck.RestartIsBitIdentical
+                       OUT ${out}/split REFERENCE ${out}/full
+                       REQUIRES parallel_restart_full.np${np} parallel_restart_continue.np${np})
+endforeach()
+# The 2-rank checkpoint continued on 3 ranks and on 1.
+foreach(np 1 3)
+  set(out ${TALUS_TEST_OUTPUT}/parallel_restart.np2)
+  talus_parallel_run(NAME parallel_restart_other.np${np} NP ${np} OUT ${out}/other.np${np}
+                     REQUIRES parallel_restart_half.np2 ARGS ${_restart} -restart ${out}/half.h5)
+  talus_parallel_check(NAME parallel_restart_other.np${np} FILTER ParallelPourCheck.RestartOnOtherRanks
+                       OUT ${out}/other.np${np} REFERENCE ${out}/full
+                       REQUIRES parallel_restart_full.np2 parallel_restart_other.np${np})
+endforeach()
+
+# Refused checkpoints (exit status and message), from the 2-rank checkpoint at 20 ms: not an
+# HDF5 file, truncated to half its size, another box width (scene signature), other shape
+# templates (particle signature). The impact scene refuses more than one rank.
+set(_half ${TALUS_TEST_OUTPUT}/parallel_restart.np2/half.h5)
+file(WRITE ${CMAKE_BINARY_DIR}/not_a_checkpoint.h5 "this is not an HDF5 file\n")
+add_test(NAME case.parallel_restart_truncate
+         COMMAND ${TALUS_PYTHON} -c
+                 "import sys; d = open(sys.argv[1], 'rb').read(); open(sys.argv[2], 'wb').write(d[:len(d) // 2])"
+                 ${_half} ${TALUS_TEST_OUTPUT}/parallel_restart.np2/truncated.h5)
+set_tests_properties(case.parallel_restart_truncate PROPERTIES LABELS mpi
+                     FIXTURES_REQUIRED parallel_restart_half.np2 FIXTURES_SETUP parallel_restart_truncate)
+talus_add_failure_test(NAME restart_not_hdf5 NP 2
+                       ARGS ${_restart} -restart ${CMAKE_BINARY_DIR}/not_a_checkpoint.h5
+                       MESSAGE "The file given by -restart .*not_a_checkpoint.h5. is missing or is not an HDF5 checkpoint")
+talus_add_failure_test(NAME restart_truncated NP 2
+                       ARGS ${_restart} -restart ${TALUS_TEST_OUTPUT}/parallel_restart.np2/truncated.h5
+                       MESSAGE "truncated.h5.*(is missing or is not an HDF5 checkpoint|is not a complete Talus checkpoint)")
+set_tests_properties(bad_input.restart_truncated PROPERTIES FIXTURES_REQUIRED parallel_restart_truncate)
+talus_add_failure_test(NAME restart_other_width NP 2 ARGS ${_restart} -pour_width 0.07 -restart ${_half}
+                       MESSAGE "belongs to another configuration of scene 'pour'")
+talus_add_failure_test(NAME restart_other_shapes NP 2
+                       ARGS ${_restart} -dem_shapes ${TALUS_DIR}/cases/shapes/blocky.shape -restart ${_half}
+                       MESSAGE "The checkpoint's particles belong to another configuration")
+foreach(t restart_other_width restart_other_shapes)
+  set_tests_properties(bad_input.${t} PROPERTIES FIXTURES_REQUIRED parallel_restart_half.np2)
+endforeach()
+talus_add_failure_test(NAME impact_on_two_ranks NP 2
+                       ARGS -options_file ${TALUS_DIR}/cases/verification/impact/impact.opts
+                       MESSAGE "The impact scene runs its .* sphere.s. on one rank; run it with mpiexec -n 1")
