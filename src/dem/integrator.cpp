@@ -1,6 +1,7 @@
 // Velocity Verlet and the splitting free-rotor drift (see include/talus/dem/integrator.hpp).
 #include "talus/dem/integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace talus::dem {
@@ -36,14 +37,25 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
   *q = r.normalized();
 }
 
+namespace {
+inline void kick_angular(Bodies &b, PetscInt i, PetscReal h) {
+  b.angular_momentum[i] += h * b.torque[i];
+  b.angular_velocity[i] =
+      angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+}
+}  // namespace
+
 void kick(Bodies &b, PetscInt owned, PetscReal h, const Vec3 &gravity) {
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
     b.velocity[i] += h * (b.force[i] / b.mass[i] + gravity);
-    b.angular_momentum[i] += h * b.torque[i];
-    b.angular_velocity[i] =
-        angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+    kick_angular(b, i, h);
   }
+}
+
+void kick_rotation(Bodies &b, PetscInt owned, PetscReal h) {
+  for (PetscInt i = 0; i < owned; ++i)
+    if (!(b.flags[i] & kFrozen)) kick_angular(b, i, h);
 }
 
 void drift(Bodies &b, PetscInt owned, PetscReal dt) {
@@ -56,25 +68,23 @@ void drift(Bodies &b, PetscInt owned, PetscReal dt) {
   }
 }
 
-PetscReal drift_bound(const ParticleStore &store, PetscReal dt, const Vec3 &gravity) {
+PetscReal drift_bound(const ParticleStore &store, PetscReal dt) {
   const Bodies &b = store.bodies();
   PetscReal bound = 0.0;
   for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
     if (b.flags[i] & kFrozen) continue;
-    const Vec3 v = b.velocity[i] + 0.5 * dt * (b.force[i] / b.mass[i] + gravity);
-    PetscReal move = v.norm() * dt;
+    PetscReal move = b.velocity[i].norm() * dt;
     const BodyTemplate &t = store.body_template(b.template_index[i]);
     if (t.sphere_count() > 1) {
       PetscReal reach = 0.0;
       for (const Vec3 &offset : t.sphere_offsets) reach = std::max(reach, offset.norm());
-      const Vec3 L = b.angular_momentum[i] + 0.5 * dt * b.torque[i];
-      move += 3.0 * dt * L.norm() / b.principal_moments[i].minCoeff() * reach * b.diameter[i];
+      move += 3.0 * dt * b.angular_momentum[i].norm() / b.principal_moments[i].minCoeff() * reach *
+              b.diameter[i];
     }
     bound = std::max(bound, move);
   }
-  // Rounding of the kick and drift themselves.
+  // Rounding of the drift itself.
   return bound * (1.0 + 1e-9);
 }
 
 }  // namespace talus::dem
-

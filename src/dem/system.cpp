@@ -167,14 +167,28 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscReal DemSystem::max_speed() const {
+  const Bodies &b = particles_.bodies();
+  PetscReal v2 = 0.0;
+  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) v2 = std::max(v2, b.velocity[i].squaredNorm());
+  return std::sqrt(v2);
+}
+
+PetscReal DemSystem::max_wall_speed() const {
+  PetscReal speed = 0.0;
+  for (const auto &w : walls_) speed = std::max(speed, w->velocity().norm());
+  return speed;
+}
+
 PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   bool rebuild;
   PetscFunctionBeginUser;
-  PetscCall(step_limit(0.0, info, &rebuild));
+  PetscCall(step_limit(max_speed(), PETSC_MAX_REAL, info, &rebuild));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode DemSystem::step_limit(PetscReal dt, StepLimitInfo *info, bool *rebuild) {
+PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitInfo *info,
+                                     bool *rebuild) {
   PetscFunctionBeginUser;
   *info = StepLimitInfo{};
   const Bodies &b = particles_.bodies();
@@ -198,19 +212,7 @@ PetscErrorCode DemSystem::step_limit(PetscReal dt, StepLimitInfo *info, bool *re
     }
     limit_layout_ = particles_.layout_version();
   }
-  PetscReal vmax = 0.0;
-  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i)
-    vmax = std::max(vmax, b.velocity[i].squaredNorm());
-  vmax = std::sqrt(vmax);
-  PetscReal wall_speed = 0.0;
-  for (const auto &w : walls_) wall_speed = std::max(wall_speed, w->velocity().norm());
-  // How far the coming drift may still go before some list is stale (parallel steps only):
-  // the margin left minus a bound of the drift, walls' motion included.
-  PetscReal room = PETSC_MAX_REAL;
-  if (after_drift_ && dt > 0) {
-    room = neighbors_.margin(particles_, walls_);
-    if (room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt, gravity_) + wall_speed * dt;
-  }
+  const PetscReal wall_speed = max_wall_speed();
   // MPI_MIN of (r, m, -v, room): one reduction per step, which also decides the rebuild.
   std::vector<PetscReal> reduce(2 * nm + 2);
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
@@ -261,7 +263,35 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   StepLimitInfo limit;
   bool rebuild = false;
   PetscFunctionBeginUser;
-  PetscCall(step_limit(dt, &limit, &rebuild));
+  if (!forces_ready_) {
+    PetscCall(compute_forces(0.0));
+    if (after_forces_) PetscCall(after_forces_());
+  }
+  Bodies &b = particles_.bodies();
+  // Half-kick: plain velocity Verlet, or the coupling's translational kick plus the torque's.
+  // Migration may change which bodies this rank owns between the two.
+  auto half_kick = [&]() -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    if (!velocity_kick_) {
+      kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+    kick_rotation(b, particles_.owned_bodies(), 0.5 * dt);
+    PetscCall(velocity_kick_(0.5 * dt));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  const PetscReal vmax = max_speed();  // the step limit uses the speeds the step starts with
+  PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
+  PetscCall(half_kick());
+  PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
+  // Parallel runs: how far the drift may still go before some list is stale, from the kicked
+  // velocities (walls' motion included); reduced with the step limit.
+  PetscReal room = PETSC_MAX_REAL;
+  if (after_drift_) {
+    room = neighbors_.margin(particles_, walls_);
+    if (room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt) + max_wall_speed() * dt;
+  }
+  PetscCall(step_limit(vmax, room, &limit, &rebuild));
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
              "(%s, sphere radius %g m, impact speed %g m/s: contact time %g s, Rayleigh time "
@@ -271,13 +301,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
              (double)limit.speed, (double)limit.contact_time,
              limit.rayleigh_time == PETSC_MAX_REAL ? 0.0 : (double)limit.rayleigh_time,
              (double)contact_fraction_, (double)rayleigh_fraction_);
-  if (!forces_ready_) {
-    PetscCall(compute_forces(0.0));
-    if (after_forces_) PetscCall(after_forces_());
-  }
-  Bodies &b = particles_.bodies();
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
   drift(b, particles_.owned_bodies(), dt);
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
@@ -293,8 +317,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscCall(compute_forces(dt));
   if (after_forces_) PetscCall(after_forces_());
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  // Migration may have changed which bodies this rank owns.
-  kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
+  PetscCall(half_kick());
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

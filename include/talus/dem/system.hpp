@@ -95,6 +95,12 @@ class DemSystem {
   // carry them): the next step kicks with them instead of re-evaluating at dt = 0, so the
   // continued run is bit-identical to the uninterrupted one.
   void forces_restored() { forces_ready_ = true; }
+  // Coupled runs: `kick(h)` replaces v += h (F/m + g) of the owned bodies in both half-kicks
+  // (h = dt/2, bodies' force holding the contact force of the last evaluation). It must apply
+  // gravity itself (this system's gravity is then not applied) and leave frozen bodies alone.
+  // The angular momentum is still kicked here. Unset: plain velocity Verlet.
+  using Kick = std::function<PetscErrorCode(PetscReal h)>;
+  void set_velocity_kick(Kick kick) { velocity_kick_ = std::move(kick); }
   // The contact history, for migration and checkpoints.
   parallel::BodyAttachment &contact_history() { return history_; }
 
@@ -105,8 +111,12 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
-  // stable_step with, for dt > 0, the global rebuild decision of the coming drift.
-  PetscErrorCode step_limit(PetscReal dt, StepLimitInfo *info, bool *rebuild);
+  // The step limit for this rank's largest body speed `vmax`, reduced over ranks together
+  // with `room` (how far the coming drift may still go before a neighbour list is stale):
+  // *rebuild is true on every rank when the smallest room is negative.
+  PetscErrorCode step_limit(PetscReal vmax, PetscReal room, StepLimitInfo *info, bool *rebuild);
+  PetscReal max_speed() const;       // of owned bodies
+  PetscReal max_wall_speed() const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   ParticleStore particles_;
@@ -119,6 +129,7 @@ class DemSystem {
   ContactHistoryAttachment history_{neighbors_};
   DriftHook after_drift_;
   Hook after_forces_;
+  Kick velocity_kick_;
   PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
