@@ -79,7 +79,7 @@ Fluid::~Fluid() {
   }
   for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_, &rho_local_,
                  &mu_local_, &phi_local_, &eps_, &eps_old_, &eps_local_, &div_local_, &source_,
-                 &source_local_, &drag_, &drag_local_})
+                 &source_local_, &drag_, &drag_local_, &phi_reference_})
     VecDestroy(v);
   DMDestroy(&vector_dm_);
 }
@@ -170,6 +170,41 @@ PetscErrorCode Fluid::setup(const grid::Grid &grid) {
   PetscCall(DMCreateLocalVector(vector_dm_, &source_local_));
   PetscCall(VecSet(source_, 0.0));
   PetscCall(pressure_.setup(grid));
+  PetscCall(setup_hydrostatic_reference());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::setup_hydrostatic_reference() {
+  using grid::BoundaryType;
+  bool fixed = false;
+  for (int side = 0; side < grid::n_sides; ++side)
+    fixed = fixed || grid_->boundary(side).fixes_pressure();
+  PetscFunctionBeginUser;
+  if (!fixed) PetscFunctionReturn(PETSC_SUCCESS);
+  grid::Vec3 reference{};
+  for (int d = 0; d < 3; ++d) {
+    if (grid_->periodic(d) || gravity_[d] == 0.0) continue;
+    const bool open_low = grid_->boundary(2 * d).type == BoundaryType::open;
+    const bool open_high = grid_->boundary(2 * d + 1).type == BoundaryType::open;
+    bool open_along = false;
+    for (int side = 0; side < grid::n_sides; ++side)
+      open_along = open_along ||
+                   (side / 2 != d && grid_->boundary(side).type == BoundaryType::open);
+    if (open_along || (open_low && open_high)) continue;
+    const PetscReal low = grid_->origin()[d], high = low + grid_->length()[d];
+    reference_gravity_[d] = gravity_[d];
+    if (open_low || open_high)
+      reference[d] = open_low ? low : high;
+    else
+      reference[d] = gravity_[d] < 0 ? high : low;
+  }
+  if (reference_gravity_ == grid::Vec3{0, 0, 0}) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(VecDuplicate(phi_, &phi_reference_));
+  PetscCall(set_cell_field(phi_reference_, [&](const grid::Vec3 &x) {
+    PetscReal phi = 0.0;
+    for (int d = 0; d < 3; ++d) phi += rho0_ * reference_gravity_[d] * (x[d] - reference[d]);
+    return phi;
+  }));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -219,7 +254,11 @@ PetscErrorCode Fluid::initialize() {
   PetscCall(grid_->set_boundary_faces(u_));
   // A unit "time step" turns the projection into the plain Helmholtz-Hodge projection.
   PetscCall(project(1.0, false));
-  PetscCall(VecSet(phi_, 0.0));  // the projection potential of the initial field is no pressure
+  // The projection potential of the initial field is no pressure: start from the reference.
+  if (phi_reference_)
+    PetscCall(VecCopy(phi_reference_, phi_));
+  else
+    PetscCall(VecSet(phi_, 0.0));
   PetscCall(update_diagnostics(0.0));
   initialized_ = true;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -395,14 +434,15 @@ PetscErrorCode Fluid::restore_face_coefficients(FaceCoefficients *f) {
 
 PetscErrorCode Fluid::predict(PetscReal dt) {
   const bool exchange = has_source_ || has_drag_;
+  const bool faces_needed = exchange || phi_reference_;
   FaceCoefficients face;
   const PetscScalar *const *const *const *S = nullptr;
   PetscFunctionBeginUser;
   // Adams-Bashforth 2 with variable step; Euler on the first step.
   const PetscReal w = step_ > 0 ? dt / dt_prev_ : 0.0;
   const PetscReal a = 1.0 + 0.5 * w, b = -0.5 * w;
+  if (faces_needed) PetscCall(face_coefficients(dt, true, &face));
   if (exchange) {
-    PetscCall(face_coefficients(dt, true, &face));
     PetscCall(DMGlobalToLocalBegin(vector_dm_, source_, INSERT_VALUES, source_local_));
     PetscCall(DMGlobalToLocalEnd(vector_dm_, source_, INSERT_VALUES, source_local_));
     PetscCall(DMDAVecGetArrayDOFRead(vector_dm_, source_local_, &S));
@@ -413,9 +453,12 @@ PetscErrorCode Fluid::predict(PetscReal dt) {
     PetscCall(DMDAVecGetArray(grid_->face_dm(c), u_[c], &u.a));
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), rhs_[c], &f.a));
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), rhs_old_[c], &f_old.a));
-    const PetscReal g = gravity_[c];
+    const PetscReal g = gravity_[c], g_reference = reference_gravity_[c];
     for_each(predictor_faces_[c], [&](const Index &p) {
-      const PetscReal rate = a * f(p) + b * f_old(p) + g;
+      // The reference column's pressure gradient, -rho_0 g_reference / rho_f, joins gravity.
+      const PetscReal buoyancy =
+          g_reference == 0.0 ? g : g - g_reference * rho0_ / face.mean(face.rho, p, c);
+      const PetscReal rate = a * f(p) + b * f_old(p) + buoyancy;
       if (!exchange) {
         u(p) += dt * rate;
         return;
@@ -432,10 +475,8 @@ PetscErrorCode Fluid::predict(PetscReal dt) {
     PetscCall(DMDAVecRestoreArray(grid_->face_dm(c), u_[c], &u.a));
     std::swap(rhs_[c], rhs_old_[c]);
   }
-  if (exchange) {
-    PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, source_local_, &S));
-    PetscCall(restore_face_coefficients(&face));
-  }
+  if (exchange) PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, source_local_, &S));
+  if (faces_needed) PetscCall(restore_face_coefficients(&face));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -513,6 +554,7 @@ PetscErrorCode Fluid::project(PetscReal dt, bool implicit_drag) {
   PetscCall(grid_->velocity_to_local(u_, u_local_));
   PetscCall(divergence(u_local_, porous_, dt, poisson_rhs_));
   PetscCall(VecScale(poisson_rhs_, -1.0 / dt));
+  if (phi_reference_) PetscCall(VecAXPY(phi_, -1.0, phi_reference_));  // phi_d
   PetscCall(pressure_.solve(poisson_rhs_, phi_, step_));
   PetscCall(PetscLogEventBegin(project_event_, 0, 0, 0, 0));
   PetscCall(grid_->scalar_to_local(phi_, phi_local_, grid::ScalarBc::pressure));
@@ -530,6 +572,7 @@ PetscErrorCode Fluid::project(PetscReal dt, bool implicit_drag) {
   }
   PetscCall(DMDAVecRestoreArrayRead(grid_->cell_dm(), phi_local_, &phi.a));
   PetscCall(restore_face_coefficients(&face));
+  if (phi_reference_) PetscCall(VecAXPY(phi_, 1.0, phi_reference_));
   PetscCall(PetscLogEventEnd(project_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

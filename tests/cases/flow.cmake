@@ -80,7 +80,8 @@ talus_add_case(NAME couette ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/couette
 # Boundary conditions through the channel scene (src/scene/channel.cpp), exact like the above:
 # an open top (hydrostatic pressure, no shear) down a -channel_slope; a uniform inflow developing
 # into Poiseuille flow before an outflow; a discharge over the full and over half the depth under
-# a slip lid. Measured 2.1e-11, 4.7e-12, 3.6e-12 and 1.3e-11 of the largest speed.
+# a slip lid down a -channel_slope (the outflow carries the hydrostatic column). Measured 2.1e-11,
+# 4.7e-12, 3.7e-12 and 1.3e-11 of the largest speed.
 talus_add_case(NAME open_channel ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/open-channel/open-channel.opts
                -progress_interval 100000 NP 2 LABELS verification
                CHECK "Channel.ExactProfile:Channel.Hydrostatic")

@@ -36,6 +36,19 @@
 // fixes it. rho and mu are cell fields that may jump (1000:1); tau = mu_eff (grad u + grad u^T)
 // with mu_eff = mu + rho nu_t from the turbulence model.
 //
+// Pressure-fixing sides and gravity. Outflow and open sides fix the pressure on their faces. An
+// open side is the atmosphere, phi = 0; an outflow side, with gravity along it, must carry the
+// hydrostatic column, or the fluid would be sucked up or pushed down through it. So when some
+// side fixes the pressure, phi = phi_h + phi_d with the reference column of -fluid_rho
+//   phi_h = rho_0 sum_d g_d (x_d - x_d^ref),
+// over the axes d that are not periodic and along which no open side lies (an open side must see
+// a constant phi_h); x_d^ref is the open side's position along d, else the upper end (against
+// gravity). The Poisson equation above is solved for phi_d with phi_d = 0 on every pressure-fixing
+// side, and the predictor carries g_d (1 - rho_0 / rho_f) instead of g_d for those axes (zero in
+// a fluid of density rho_0): exactly the same discrete equations as for phi, except for the
+// boundary value. `pressure()` is always phi. Covered by case.channel_discharge (an outflow
+// under gravity) and case.open_channel.
+//
 // Step limit (stable_step): advective dt <= cfl / sum_d(max|u_d| / h_d) (boundary speeds
 // included), viscous dt <= 3 / (16 nu_max sum_d 1/h_d^2): the AB2 bound dt lambda <= 1 on the
 // real axis for the diffusion eigenvalues, whose largest row sum is 16/3 / h^2 next to a wall
@@ -122,6 +135,7 @@ class Fluid {
   // div(eps u) + (eps - eps_old) / dt (dt = 0: without the eps term).
   PetscErrorCode divergence(const grid::Velocity &local, bool volume_averaged, PetscReal dt,
                             Vec out) const;
+  PetscErrorCode setup_hydrostatic_reference();
   PetscErrorCode face_coefficients(PetscReal dt, bool implicit_drag, FaceCoefficients *f);
   PetscErrorCode restore_face_coefficients(FaceCoefficients *f);
   PetscErrorCode update_diagnostics(PetscReal dt);
@@ -143,6 +157,9 @@ class Fluid {
   // Volume averaging: eps^{n+1}, eps^n; exchange source (vector_dm_) and coefficient.
   Vec eps_ = nullptr, eps_old_ = nullptr, eps_local_ = nullptr, div_local_ = nullptr;
   Vec source_ = nullptr, source_local_ = nullptr, drag_ = nullptr, drag_local_ = nullptr;
+  // The hydrostatic reference phi_h (nullptr: none) and the gravity it carries per axis.
+  Vec phi_reference_ = nullptr;
+  grid::Vec3 reference_gravity_{0, 0, 0};
   bool porous_ = false;       // eps differs from 1 somewhere, now or in the last step
   bool has_source_ = false, has_drag_ = false;
   bool initialized_ = false;

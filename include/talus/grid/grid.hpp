@@ -48,7 +48,8 @@ struct Boundary {
   std::array<PetscReal, 3> velocity{};  // wall or inflow velocity
   PetscReal discharge = 0.0;            // inflow by discharge (m^3/s) ...
   PetscReal depth = 0.0;                // ... over this depth (m) above zmin; 0 = velocity given
-  // Pressure is fixed (phi = 0) on outflow and open sides; every other side is Neumann.
+  // Pressure is fixed on outflow and open sides (the atmosphere, or the hydrostatic column of
+  // include/talus/flow/fluid.hpp on an outflow); every other side is Neumann.
   bool fixes_pressure() const {
     return type == BoundaryType::outflow || type == BoundaryType::open;
   }
