@@ -125,6 +125,23 @@ bool Grid::pressure_fixed() const {
                      [](const Boundary &b) { return b.fixes_pressure(); });
 }
 
+PetscErrorCode Grid::set_ownership_ranges(const OwnershipRanges &ranges) {
+  PetscFunctionBeginUser;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (ranges[axis].empty()) continue;
+    PetscInt total = 0;
+    for (PetscInt n : ranges[axis]) total += n;
+    PetscCheck(total == cells_[axis], comm_, PETSC_ERR_ARG_SIZ,
+               "Ownership ranges along %c cover %" PetscInt_FMT " cells, the grid has %" PetscInt_FMT,
+               axis_names[axis], total, cells_[axis]);
+  }
+  ownership_ = ranges;
+  for (DM &dm : face_dm_) PetscCall(DMDestroy(&dm));
+  PetscCall(DMDestroy(&cell_dm_));
+  PetscCall(create_dms());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Grid::setup(MPI_Comm comm) {
   PetscFunctionBeginUser;
   comm_ = comm;
@@ -217,12 +234,17 @@ PetscErrorCode Grid::create_dms() {
   PetscInt procs[3];
   const PetscInt *ranges[3];
   PetscFunctionBeginUser;
+  const PetscInt *given[3] = {nullptr, nullptr, nullptr};
   for (int axis = 0; axis < 3; ++axis) {
     type[axis] = periodic(axis) && !flat(axis) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
     procs[axis] = flat(axis) ? 1 : PETSC_DECIDE;
+    if (!ownership_[axis].empty()) {
+      procs[axis] = static_cast<PetscInt>(ownership_[axis].size());
+      given[axis] = ownership_[axis].data();
+    }
   }
   PetscCall(DMDACreate3d(comm_, type[0], type[1], type[2], DMDA_STENCIL_BOX, cells_[0], cells_[1],
-                         cells_[2], procs[0], procs[1], procs[2], 1, 2, nullptr, nullptr, nullptr,
+                         cells_[2], procs[0], procs[1], procs[2], 1, 2, given[0], given[1], given[2],
                          &cell_dm_));
   PetscCall(DMSetUp(cell_dm_));
   PetscCall(DMDASetUniformCoordinates(cell_dm_, origin_[0] + 0.5 * spacing_[0],

@@ -80,7 +80,7 @@ PetscErrorCode read_balance_options(MPI_Comm comm, BalanceOptions *options) {
 
 PetscErrorCode balanced_ranges(const Decomposition &dec, const dem::ParticleStore &store,
                                const BalanceOptions &options, std::vector<PetscInt> *ranges,
-                               BalanceReport *report) {
+                               BalanceReport *report, PetscInt min_cells) {
   const int axis = options.axis;
   PetscFunctionBeginUser;
   PetscCheck(axis >= 0 && axis < 3, dec.comm(), PETSC_ERR_ARG_OUTOFRANGE, "balanced_ranges needs an axis");
@@ -95,14 +95,18 @@ PetscErrorCode balanced_ranges(const Decomposition &dec, const dem::ParticleStor
     for (PetscInt q = 0; q < Q; ++q) spheres += hist[c * Q + q];
     prefix[c + 1] = prefix[c] + cells_other + options.sphere_cost * spheres;
   }
-  // Cut k goes where the cumulative work is nearest k/P of the total, keeping >= 1 cell each.
+  PetscCheck(n >= P * min_cells, dec.comm(), PETSC_ERR_USER_INPUT,
+             "Cannot balance %" PetscInt_FMT " cells along %c over %" PetscInt_FMT " ranks with at "
+             "least %" PetscInt_FMT " cells each; use more cells or fewer ranks.",
+             n, 'x' + axis, P, min_cells);
+  // Cut k goes where the cumulative work is nearest k/P of the total, keeping min_cells each.
   std::vector<PetscInt> cut(P + 1, 0);
   cut[P] = n;
   for (PetscInt k = 1; k < P; ++k) {
     const PetscReal target = prefix[n] * k / P;
     PetscInt c = static_cast<PetscInt>(std::lower_bound(prefix.begin(), prefix.end(), target) - prefix.begin());
     if (c > 0 && target - prefix[c - 1] < prefix[c] - target) --c;
-    cut[k] = std::clamp(c, cut[k - 1] + 1, n - (P - k));
+    cut[k] = std::clamp(c, cut[k - 1] + min_cells, n - (P - k) * min_cells);
   }
   ranges->resize(P);
   for (PetscInt k = 0; k < P; ++k) (*ranges)[k] = cut[k + 1] - cut[k];
@@ -123,6 +127,40 @@ PetscErrorCode work_imbalance(const Decomposition &dec, const dem::ParticleStore
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+namespace {
+
+PetscErrorCode print_report(const Decomposition &dec, const BalanceOptions &options,
+                            const BalanceReport &r, const char *what) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscPrintf(dec.comm(),
+                        "DEM balance of the %s along %c over %d ranks (sphere cost %.3f cells): "
+                        "work max/mean %.3f -> %.3f\n",
+                        what, 'x' + options.axis, (int)dec.size(), (double)options.sphere_cost,
+                        (double)r.imbalance_before, (double)r.imbalance_after));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+}  // namespace
+
+PetscErrorCode rebalance_grid(grid::Grid &grid, Decomposition &dec, const dem::ParticleStore &store,
+                              const BalanceOptions &options, BalanceReport *report) {
+  PetscFunctionBeginUser;
+  if (options.axis < 0) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCheck(!dec.owns_dmda() && dec.dmda() == grid.cell_dm(), dec.comm(), PETSC_ERR_ARG_WRONGSTATE,
+             "rebalance_grid() needs the decomposition set up from the grid's cell DMDA");
+  BalanceReport r;
+  grid::Grid::OwnershipRanges ranges;
+  for (int d = 0; d < 3; ++d) ranges[d] = dec.ranges(d);
+  // The fluid stencils need two cells per rank along every axis (grid.hpp).
+  PetscCall(balanced_ranges(dec, store, options, &ranges[options.axis], &r, 2));
+  const Vec3 origin = dec.origin(), length = dec.length();
+  PetscCall(grid.set_ownership_ranges(ranges));
+  PetscCall(dec.setup_from_dmda(grid.cell_dm(), origin, length));
+  PetscCall(print_report(dec, options, r, "fluid grid"));
+  if (report) *report = r;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
                          const BalanceOptions &options, BalanceReport *report) {
   PetscFunctionBeginUser;
@@ -137,10 +175,7 @@ PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
   const Vec3 origin = dec.origin(), length = dec.length();
   const std::array<bool, 3> periodic{dec.periodic(0), dec.periodic(1), dec.periodic(2)};
   PetscCall(dec.setup_box(dec.comm(), origin, length, periodic, ranges, dec.cells()));
-  PetscCall(PetscPrintf(dec.comm(),
-                        "DEM balance along %c (sphere cost %.3f cells): work max/mean %.3f -> %.3f\n",
-                        'x' + options.axis, (double)options.sphere_cost, (double)r.imbalance_before,
-                        (double)r.imbalance_after));
+  PetscCall(print_report(dec, options, r, "DEM box"));
   if (report) *report = r;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -34,6 +34,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "talus/core/petsc_compat.hpp"
 
@@ -78,6 +79,13 @@ class Grid {
 
   // Reads the options above and creates the DMDAs.
   PetscErrorCode setup(MPI_Comm comm);
+  // Cells per rank along each axis (what DMDASetOwnershipRanges takes; an empty vector lets
+  // PETSc split that axis). Re-creates the DMDAs with these ranges, e.g. the load-balanced ones
+  // of parallel::rebalance_grid (include/talus/parallel/balance.hpp). Call before creating any
+  // field Vec: vectors made earlier keep the old layout. Covered by
+  // tests/mpi/parallel_balance_test.cpp.
+  using OwnershipRanges = std::array<std::vector<PetscInt>, 3>;
+  PetscErrorCode set_ownership_ranges(const OwnershipRanges &ranges);
 
   MPI_Comm comm() const { return comm_; }
   DM cell_dm() const { return cell_dm_; }
@@ -126,6 +134,7 @@ class Grid {
   Vec3 length_{1, 1, 1};
   Vec3 spacing_{};
   std::array<Boundary, n_sides> boundary_{};
+  OwnershipRanges ownership_;  // empty: PETSc decides
 };
 
 }  // namespace talus::grid

@@ -11,18 +11,21 @@
 // other axes keep their split.
 //
 // Use: a DEM-only scene calls rebalance() (it recreates the decomposition's own DMDA), then
-// migrate(). A CFD-DEM scene calls balanced_ranges() and gives the ranges to the fluid grid
-// when it creates its DMDAs (DMDASetOwnershipRanges), then builds the Decomposition from the
-// grid; both report the imbalance before and after with PetscPrintf.
+// migrate(). A CFD-DEM scene builds its Decomposition from the grid's cell DMDA, inserts its
+// bodies, and calls rebalance_grid() before it creates any fluid field: the grid re-creates
+// its DMDAs with the balanced ranges (grid::Grid::set_ownership_ranges, DMDASetOwnershipRanges)
+// and the decomposition follows the new cell DMDA; then migrate() (or DemExchange::rebuild).
+// Both report the imbalance before and after with PetscPrintf.
 //
 // Options (read_balance_options):
 //   -dem_balance_axis none|x|y|z   axis along which ranges follow the work (default none)
 //   -dem_balance_sphere_cost c     cost of a sphere relative to a fluid cell, >= 0 (default 1)
-// Covered by tests/mpi/parallel_balance_test.cpp.
+// Covered by tests/mpi/parallel_balance_test.cpp (DEM-only and fluid-grid decompositions).
 #pragma once
 #include <vector>
 
 #include "talus/dem/particles.hpp"
+#include "talus/grid/grid.hpp"
 #include "talus/parallel/decomposition.hpp"
 
 namespace talus::parallel {
@@ -39,10 +42,11 @@ struct BalanceReport {
   PetscReal imbalance_after = 1.0;   // ... with the chosen ranges
 };
 
-// Collective. Ranges (cells per rank) along options.axis for the decomposition's ranks.
+// Collective. Ranges (cells per rank, at least `min_cells` each) along options.axis for the
+// decomposition's ranks.
 PetscErrorCode balanced_ranges(const Decomposition &decomposition, const dem::ParticleStore &store,
                                const BalanceOptions &options, std::vector<PetscInt> *ranges,
-                               BalanceReport *report);
+                               BalanceReport *report, PetscInt min_cells = 1);
 
 // Collective. max/mean work per rank of the current decomposition.
 PetscErrorCode work_imbalance(const Decomposition &decomposition, const dem::ParticleStore &store,
@@ -52,5 +56,13 @@ PetscErrorCode work_imbalance(const Decomposition &decomposition, const dem::Par
 // and prints the imbalance before and after. Call migrate() afterwards.
 PetscErrorCode rebalance(Decomposition &decomposition, const dem::ParticleStore &store,
                          const BalanceOptions &options, BalanceReport *report = nullptr);
+
+// Collective. CFD-DEM scenes: `decomposition` was set up from grid.cell_dm(); the grid takes
+// balanced ranges along options.axis (other axes keep their split) and the decomposition is
+// set up again from the new cell DMDA. Prints the imbalance before and after. Call before any
+// field Vec of the grid exists, and migrate afterwards.
+PetscErrorCode rebalance_grid(grid::Grid &grid, Decomposition &decomposition,
+                              const dem::ParticleStore &store, const BalanceOptions &options,
+                              BalanceReport *report = nullptr);
 
 }  // namespace talus::parallel
