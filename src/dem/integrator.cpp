@@ -1,6 +1,7 @@
 // Velocity Verlet and the splitting free-rotor drift (see include/talus/dem/integrator.hpp).
 #include "talus/dem/integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace talus::dem {
@@ -65,6 +66,25 @@ void drift(Bodies &b, PetscInt owned, PetscReal dt) {
     b.angular_velocity[i] =
         angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
   }
+}
+
+PetscReal drift_bound(const ParticleStore &store, PetscReal dt) {
+  const Bodies &b = store.bodies();
+  PetscReal bound = 0.0;
+  for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
+    if (b.flags[i] & kFrozen) continue;
+    PetscReal move = b.velocity[i].norm() * dt;
+    const BodyTemplate &t = store.body_template(b.template_index[i]);
+    if (t.sphere_count() > 1) {
+      PetscReal reach = 0.0;
+      for (const Vec3 &offset : t.sphere_offsets) reach = std::max(reach, offset.norm());
+      move += 3.0 * dt * b.angular_momentum[i].norm() / b.principal_moments[i].minCoeff() * reach *
+              b.diameter[i];
+    }
+    bound = std::max(bound, move);
+  }
+  // Rounding of the drift itself.
+  return bound * (1.0 + 1e-9);
 }
 
 }  // namespace talus::dem

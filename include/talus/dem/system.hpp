@@ -71,14 +71,30 @@ class DemSystem {
   // the tangential and rolling springs (0: evaluate without advancing them).
   PetscErrorCode compute_forces(PetscReal dt);
 
-  // Parallel runs: `after_drift` runs once bodies have moved, before contacts are evaluated
-  // (halo update, migration); `after_forces` after every contact pass (reverse sum of ghost
-  // forces). Both unset on one rank.
+  // Parallel runs: `after_drift(rebuild)` runs once bodies have moved, before contacts are
+  // evaluated: with rebuild true it migrates bodies and builds a new halo (the neighbour list
+  // then rebuilds because the layout changed), else it refreshes the ghosts; `after_forces`
+  // runs after every contact pass (reverse sum of ghost forces). Both unset: one rank, no
+  // periodic images.
+  // The rebuild decision is global and costs no message of its own: before the drift every
+  // rank bounds how far its spheres will have moved (NeighborList::margin - drift_bound), and
+  // the minimum over ranks travels in the reduction of the step limit that step() does
+  // anyway; rebuild is true on every rank when some sphere could pass skin/2 or some rank's
+  // layout changed. Should a rank find its list stale after a refresh, the bound was wrong and
+  // the run stops (a bug, never a missed contact).
+  using DriftHook = std::function<PetscErrorCode(bool rebuild)>;
   using Hook = std::function<PetscErrorCode()>;
-  void set_exchange(Hook after_drift, Hook after_forces) {
+  void set_exchange(DriftHook after_drift, Hook after_forces) {
     after_drift_ = std::move(after_drift);
     after_forces_ = std::move(after_forces);
   }
+  // The Verlet skin: -dem_skin_fraction times the smallest sphere radius of ALL ranks (known
+  // after stable_step(); 0 before any sphere exists), so every rank builds with one skin.
+  PetscReal skin() const { return skin_fraction_ * (min_radius_ == PETSC_MAX_REAL ? 0.0 : min_radius_); }
+  // A restarted run whose body rows hold the forces of the last evaluation (checkpoints
+  // carry them): the next step kicks with them instead of re-evaluating at dt = 0, so the
+  // continued run is bit-identical to the uninterrupted one.
+  void forces_restored() { forces_ready_ = true; }
   // Coupled runs: `kick(h)` replaces v += h (F/m + g) of the owned bodies in both half-kicks
   // (h = dt/2, bodies' force holding the contact force of the last evaluation). It must apply
   // gravity itself (this system's gravity is then not applied) and leave frozen bodies alone.
@@ -95,7 +111,12 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
-  PetscReal skin() const;
+  // The step limit for this rank's largest body speed `vmax`, reduced over ranks together
+  // with `room` (how far the coming drift may still go before a neighbour list is stale):
+  // *rebuild is true on every rank when the smallest room is negative.
+  PetscErrorCode step_limit(PetscReal vmax, PetscReal room, StepLimitInfo *info, bool *rebuild);
+  PetscReal max_speed() const;       // of owned bodies
+  PetscReal max_wall_speed() const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   ParticleStore particles_;
@@ -106,8 +127,10 @@ class DemSystem {
   std::unique_ptr<CohesionModel> cohesion_;
   NeighborList neighbors_;
   ContactHistoryAttachment history_{neighbors_};
-  Hook after_drift_, after_forces_;
+  DriftHook after_drift_;
+  Hook after_forces_;
   Kick velocity_kick_;
+  PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)
