@@ -36,11 +36,27 @@
 // fixes it. rho and mu are cell fields that may jump (1000:1); tau = mu_eff (grad u + grad u^T)
 // with mu_eff = mu + rho nu_t from the turbulence model.
 //
+// Pressure-fixing sides and gravity. Outflow and open sides fix the pressure on their faces. An
+// open side is the atmosphere, phi = 0; an outflow side, with gravity along it, must carry the
+// hydrostatic column, or the fluid would be sucked up or pushed down through it. So when some
+// side fixes the pressure, phi = phi_h + phi_d with the reference column of -fluid_rho
+//   phi_h = rho_0 sum_d g_d (x_d - x_d^ref),
+// over the axes d that are not periodic and along which no open side lies (an open side must see
+// a constant phi_h); x_d^ref is the open side's position along d, else the upper end (against
+// gravity). The Poisson equation above is solved for phi_d with phi_d = 0 on every pressure-fixing
+// side, and the predictor carries g_d (1 - rho_0 / rho_f) instead of g_d for those axes (zero in
+// a fluid of density rho_0): exactly the same discrete equations as for phi, except for the
+// boundary value. `pressure()` is always phi. Covered by case.channel_discharge (an outflow
+// under gravity) and case.open_channel.
+//
 // Viscous term (-flow_viscous): `explicit` (default) puts the whole of V in the AB2 terms;
 // `implicit` keeps only its transpose part there and takes div(mu_eff grad u_c) Crank-Nicolson
 // in one linear system per component, together with K (viscous_solver.hpp, KSP prefix
-// viscous_). Explicit stays the default: at the resolutions of the cases the step is set by the
-// advective CFL or the DEM, and the explicit step is cheaper (measured, README: flow options).
+// viscous_). Explicit stays the default: it keeps every verified case result bit for bit and a
+// step costs less; implicit pays where the viscous limit binds: the 64 x 64 cavity at Re 100 to
+// t = 3 took 570 steps and 5.2 s CPU implicit against 1311 steps and 7.4 s explicit, and the
+// Couette bed (nu = 6e-4 m^2/s on 1.5 mm cells: viscous limit 4e-4 s, advective 9e-3 s) wants
+// implicit in its options file.
 //
 // Step limit (stable_step): advective dt <= cfl / sum_d(max|u_d| / h_d) (boundary speeds
 // included); with explicit viscosity also dt <= 3 / (16 nu_max sum_d 1/h_d^2): the AB2 bound
@@ -51,8 +67,8 @@
 // Options: -fluid_rho (1000 kg/m^3), -fluid_mu (1e-3 Pa s), -gravity gx,gy,gz (0,0,-9.81 m/s^2),
 // -channel_slope S (0: tilts gravity about y by atan S so that +x runs downhill), -cfl (0.5),
 // -flow_advection (central), -flow_viscous (explicit), -turbulence_model (laminar),
-// -flow_debug_nan_step N (0 = off;
-// a testing hook that writes a NaN into u after step N to show the guard stops the run).
+// -flow_debug_nan_step N (0 = off; a testing hook that writes a NaN into u after step N to show
+// the guard stops the run).
 // A non-finite velocity or pressure after a step stops the run naming the step, the field and
 // the place (tests/cases/flow.cmake: bad_input.flow_nan_stops_run).
 // Volume averaging and exchange: tests/mpi/flow_porous_test.cpp.
@@ -135,6 +151,7 @@ class Fluid {
   // div(eps u) + (eps - eps_old) / dt (dt = 0: without the eps term).
   PetscErrorCode divergence(const grid::Velocity &local, bool volume_averaged, PetscReal dt,
                             Vec out) const;
+  PetscErrorCode setup_hydrostatic_reference();
   PetscErrorCode face_coefficients(PetscReal dt, bool implicit_drag, FaceCoefficients *f);
   PetscErrorCode restore_face_coefficients(FaceCoefficients *f);
   PetscErrorCode update_diagnostics(PetscReal dt);
@@ -157,6 +174,9 @@ class Fluid {
   // Volume averaging: eps^{n+1}, eps^n; exchange source (vector_dm_) and coefficient.
   Vec eps_ = nullptr, eps_old_ = nullptr, eps_local_ = nullptr, div_local_ = nullptr;
   Vec source_ = nullptr, source_local_ = nullptr, drag_ = nullptr, drag_local_ = nullptr;
+  // The hydrostatic reference phi_h (nullptr: none) and the gravity it carries per axis.
+  Vec phi_reference_ = nullptr;
+  grid::Vec3 reference_gravity_{0, 0, 0};
   bool porous_ = false;       // eps differs from 1 somewhere, now or in the last step
   bool has_source_ = false, has_drag_ = false;
   bool initialized_ = false;
