@@ -1,13 +1,69 @@
 // Pressure Poisson matrix and KSP (see include/talus/flow/pressure.hpp).
 #include "talus/flow/pressure.hpp"
 
+#include <string>
+
 // PetscObjectStateGet (the density change detection) is declared only here in PETSc 3.18.
 #include <petsc/private/petscimpl.h>
 
 #include "talus/core/log.hpp"
+#include "talus/core/options.hpp"
 #include "talus/flow/stencil.hpp"
 
 namespace talus::flow {
+
+namespace {
+
+// Multigrid levels every rank's part of every axis can coarsen to (each coarsening halves it and
+// must leave at least 2 cells), up to `most`; 1 when some axis is flat (PETSc 3.18 coarsens a
+// one-cell axis too, which fails).
+PetscInt multigrid_levels(const grid::Grid &grid, PetscInt most) {
+  PetscInt procs[3];
+  const PetscInt *ranges[3];
+  DMDAGetInfo(grid.cell_dm(), nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1],
+              &procs[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr);
+  DMDAGetOwnershipRanges(grid.cell_dm(), &ranges[0], &ranges[1], &ranges[2]);
+  for (int d = 0; d < 3; ++d)
+    if (grid.flat(d)) return 1;
+  PetscInt levels = 1;
+  while (levels < most) {
+    const PetscInt factor = PetscInt(1) << levels;  // coarsening of one more level
+    bool ok = true;
+    for (int d = 0; d < 3; ++d)
+      for (PetscInt r = 0; r < procs[d]; ++r)
+        ok = ok && ranges[d][r] % factor == 0 && ranges[d][r] / factor >= 2;
+    if (!ok) break;
+    ++levels;
+  }
+  return levels;
+}
+
+// Geometric multigrid on the DMDA hierarchy as options/solvers/pressure_mg.opts states it:
+// Galerkin coarse operators, Chebyshev/Jacobi smoothing, redundant LU on the coarsest grid.
+PetscErrorCode set_multigrid(KSP ksp, PetscInt levels) {
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCMG));
+  PetscCall(PCMGSetLevels(pc, levels, nullptr));
+  PetscCall(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH));
+  for (PetscInt l = 1; l < levels; ++l) {
+    KSP smoother;
+    PC smoother_pc;
+    PetscCall(PCMGGetSmoother(pc, l, &smoother));
+    PetscCall(KSPSetType(smoother, KSPCHEBYSHEV));
+    PetscCall(KSPGetPC(smoother, &smoother_pc));
+    PetscCall(PCSetType(smoother_pc, PCJACOBI));
+  }
+  KSP coarse;
+  PC coarse_pc;
+  PetscCall(PCMGGetCoarseSolve(pc, &coarse));
+  PetscCall(KSPGetPC(coarse, &coarse_pc));
+  PetscCall(PCSetType(coarse_pc, PCREDUNDANT));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+}  // namespace
 
 PressureSolver::~PressureSolver() {
   MatNullSpaceDestroy(&null_space_);
@@ -50,10 +106,27 @@ PetscErrorCode PressureSolver::setup(const grid::Grid &grid) {
   PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
   PetscCall(KSPSetTolerances(ksp_, 1e-9, 1e-50, PETSC_DEFAULT, 500));
   PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
-  PC pc;
-  PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PCSetType(pc, PCHYPRE));
-  PetscCall(PCHYPRESetType(pc, "boomeramg"));
+  std::string choice = "auto";
+  PetscOptionsBegin(grid.comm(), "", "Pressure Poisson solver", "");
+  PetscCall(opt::choice(PetscOptionsObject, "-pressure_solver",
+                        "Default preconditioner of the pressure KSP: auto (mg when every axis "
+                        "coarsens 3 times, else boomeramg), boomeramg, mg; -pressure_pc_* "
+                        "options override it",
+                        {"auto", "boomeramg", "mg"}, choice, &choice));
+  PetscOptionsEnd();
+  const PetscInt levels = multigrid_levels(grid, 4);
+  PetscCheck(choice != "mg" || levels >= 2, grid.comm(), PETSC_ERR_USER_INPUT,
+             "Option -pressure_solver = mg needs a grid that coarsens at least once on every "
+             "rank (no one-cell axis, an even number of at least 4 cells per rank along each "
+             "axis); use -pressure_solver boomeramg or auto.");
+  if (choice == "mg" || (choice == "auto" && levels >= 3)) {
+    PetscCall(set_multigrid(ksp_, levels));
+  } else {
+    PC pc;
+    PetscCall(KSPGetPC(ksp_, &pc));
+    PetscCall(PCSetType(pc, PCHYPRE));
+    PetscCall(PCHYPRESetType(pc, "boomeramg"));
+  }
   PetscCall(KSPSetFromOptions(ksp_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -175,6 +248,14 @@ PetscErrorCode PressureSolver::solve(Vec b, Vec phi, PetscInt step) {
              step, KSPConvergedReasons[reason], iterations_, (double)residual);
   if (null_space_) PetscCall(MatNullSpaceRemove(null_space_, phi));
   PetscCall(PetscLogEventEnd(solve_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode PressureSolver::preconditioner(PCType *type) const {
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PCGetType(pc, type));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

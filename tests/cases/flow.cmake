@@ -134,3 +134,14 @@ talus_add_failure_test(NAME flow_explicit_dt10x_viscous_limit
                        MESSAGE "The fixed time step -dt 0.0234375 exceeds the viscous stability limit 0.00234375 s")
 talus_add_case(NAME two_layer ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/two-layer/two-layer.opts
                -progress_interval 100000 NP 2 LABELS verification CHECK TwoLayer.AtRestAndHydrostatic)
+# The same in 3D (16 x 16 x 32 cells, walls all round) with the default -pressure_solver auto,
+# which picks geometric multigrid there: the 1000:1 jump converges (17 CG iterations on the
+# first step, BoomerAMG 7) and stays at rest and hydrostatic.
+talus_add_case(NAME two_layer_3d_multigrid
+               ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/two-layer/two-layer.opts
+               -grid_cells 16,16,32 -domain_length 0.5,0.5,1 -bc_ymin wall -bc_ymax wall
+               -progress_interval 100000
+               NP 2 LABELS verification CHECK TwoLayer.AtRestAndHydrostatic)
+talus_add_failure_test(NAME flow_multigrid_on_flat_axis ARGS -options_file ${CAVITY}
+                       -pressure_solver mg
+                       MESSAGE "Option -pressure_solver = mg needs a grid that coarsens at least once")

@@ -1,11 +1,14 @@
-// Unit tests of the grid, the advection schemes (every registered one) and the turbulence
-// models (every registered one), on small grids built from options.
+// Unit tests of the grid, the advection schemes (every registered one), the turbulence models
+// (every registered one) and the pressure solver's default choice, on small grids built from
+// options.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "flow_test_support.hpp"
+#include "talus/flow/pressure.hpp"
+#include "test_support.hpp"
 #include "talus/flow/advection.hpp"
 #include "talus/grid/grid.hpp"
 #include "talus/turbulence/model.hpp"
@@ -178,4 +181,30 @@ TEST(Turbulence, EveryRegisteredModelInUniformShear) {
     VecDestroy(&global[c]);
     VecDestroy(&local[c]);
   }
+}
+
+// -pressure_solver auto: geometric multigrid where every axis coarsens (3D, even counts),
+// BoomerAMG on a 2D grid (a one-cell axis) or with an odd cell count; mg refused where it
+// cannot coarsen.
+TEST(PressureSolver, AutoChoosesMultigridWhereTheGridCoarsens) {
+  struct Case {
+    const char *cells, *bc_z, *expected;
+  };
+  for (const Case &c : {Case{"16,16,16", "wall", PCMG}, Case{"32,32,1", "periodic", PCHYPRE},
+                        Case{"16,17,16", "wall", PCHYPRE}}) {
+    ScopedOptions o{{"-grid_cells", c.cells}, {"-bc_zmin", c.bc_z}, {"-bc_zmax", c.bc_z}};
+    talus::grid::Grid grid;
+    ASSERT_EQ(grid.setup(PETSC_COMM_SELF), 0);
+    talus::flow::PressureSolver pressure;
+    ASSERT_EQ(pressure.setup(grid), 0);
+    PCType type;
+    ASSERT_EQ(pressure.preconditioner(&type), 0);
+    EXPECT_STREQ(type, c.expected) << c.cells;
+  }
+  ScopedOptions o{{"-grid_cells", "32,32,1"}, {"-bc_zmin", "periodic"}, {"-bc_zmax", "periodic"},
+                  {"-pressure_solver", "mg"}};
+  talus::grid::Grid grid;
+  ASSERT_EQ(grid.setup(PETSC_COMM_SELF), 0);
+  talus::flow::PressureSolver pressure;
+  EXPECT_EQ(talus::test::quietly([&] { return pressure.setup(grid); }), PETSC_ERR_USER_INPUT);
 }

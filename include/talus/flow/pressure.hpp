@@ -12,10 +12,17 @@
 // symmetric positive (semi-)definite and CG applies; with no Dirichlet side the constant null
 // space is attached and removed from the right-hand side.
 //
-// The KSP has options prefix `pressure_`: CG + hypre BoomerAMG by default, tuned in
-// options/solvers/pressure_boomeramg.opts; options/solvers/pressure_mg.opts selects PETSc's
-// geometric multigrid on the DMDA hierarchy (piecewise-constant interpolation, Galerkin coarse
-// operators). The operator and preconditioner are rebuilt only when rho, eps or K changed
+// The KSP has options prefix `pressure_`: CG to a relative residual of 1e-9 (unpreconditioned
+// norm). Its default preconditioner is chosen by -pressure_solver auto|boomeramg|mg (default
+// auto): PETSc's geometric multigrid on the DMDA hierarchy (piecewise-constant interpolation,
+// Galerkin coarse operators, Chebyshev/Jacobi smoothing, redundant LU on the coarsest of up to 4
+// levels; options/solvers/pressure_mg.opts) when every rank's part of every axis halves at
+// least twice leaving >= 2 cells, hypre BoomerAMG otherwise (a one-cell axis: 2D cases; odd
+// cell counts). Why: in tests/benchmarks/poisson_benchmark.cpp (closed box, rtol 1e-9) PCMG
+// needs more iterations (21 -> 27 from 32^3 to 128^3) than BoomerAMG (10 -> 15) but each is so
+// much cheaper that a solve costs 3-8x less at 128^3, also across a 1000:1 density jump; and
+// PCMG cannot coarsen a flat axis in PETSc 3.18. Any -pressure_pc_* option (for example the
+// fragments options/solvers/pressure_boomeramg*.opts) overrides the default. The operator and preconditioner are rebuilt only when rho, eps or K changed
 // (tracked through the PETSc object state of their Vecs) or, with K != 0, when dt changed.
 #pragma once
 #include <petscksp.h>
@@ -75,6 +82,8 @@ class PressureSolver {
   PetscErrorCode solve(Vec b, Vec phi, PetscInt step);
   PetscInt iterations() const { return iterations_; }
   PetscInt rebuilds() const { return rebuilds_; }
+  // The preconditioner type the KSP ended up with (after the -pressure_* options).
+  PetscErrorCode preconditioner(PCType *type) const;
 
  private:
   PetscErrorCode assemble(const PoissonCoefficients &coefficients);
