@@ -244,28 +244,35 @@ TEST(FlowPorous, TimeVaryingFractionContinuity) {
 
 namespace {
 
-// A uniform body force g_x against fixed particles (zero velocity) of drag coefficient K: each
-// step the coupling hands the fluid S = -K u^n (the reaction to the drag K u^n it computed on
-// the particles) and, unless `explicit_only`, K. Returns the largest |u_x| after `steps` steps.
+// `steps` steps of dt against fixed particles (zero velocity) of uniform drag coefficient K:
+// each step the coupling hands the fluid S = -K u^n (the reaction to the drag K u^n it computed
+// on the particles) and, unless `explicit_only`, K.
+void steps_against_fixed_particles(talus::flow::Fluid &fluid, PetscReal K, PetscReal dt,
+                                   int steps, bool explicit_only) {
+  Vec source, coefficient, cell_velocity;
+  DMCreateGlobalVector(fluid.vector_dm(), &source);
+  DMCreateGlobalVector(fluid.vector_dm(), &cell_velocity);
+  DMCreateGlobalVector(fluid.grid().cell_dm(), &coefficient);
+  VecSet(coefficient, K);
+  for (int n = 0; n < steps; ++n) {
+    EXPECT_EQ(fluid.cell_velocity(cell_velocity), 0);
+    VecAXPBY(source, -K, 0.0, cell_velocity);
+    EXPECT_EQ(fluid.set_momentum_exchange(source, explicit_only ? nullptr : coefficient), 0);
+    EXPECT_EQ(fluid.step(dt), 0);
+  }
+  VecDestroy(&source);
+  VecDestroy(&coefficient);
+  VecDestroy(&cell_velocity);
+}
+
+// A uniform body force g_x against fixed particles of drag coefficient K (above). Returns the
+// largest |u_x| after `steps` steps.
 double body_force_against_drag(PetscReal K, PetscReal dt, int steps, bool explicit_only) {
   FluidOnGrid f;
   EXPECT_EQ(f.setup(PETSC_COMM_WORLD), 0);
   EXPECT_EQ(set_fraction(f, [](const Vec3 &) { return 0.5; }), 0);
   EXPECT_EQ(f.fluid.initialize(), 0);
-  Vec source, coefficient, cell_velocity;
-  DMCreateGlobalVector(f.fluid.vector_dm(), &source);
-  DMCreateGlobalVector(f.fluid.vector_dm(), &cell_velocity);
-  DMCreateGlobalVector(f.grid.cell_dm(), &coefficient);
-  VecSet(coefficient, K);
-  for (int n = 0; n < steps; ++n) {
-    EXPECT_EQ(f.fluid.cell_velocity(cell_velocity), 0);
-    VecAXPBY(source, -K, 0.0, cell_velocity);
-    EXPECT_EQ(f.fluid.set_momentum_exchange(source, explicit_only ? nullptr : coefficient), 0);
-    EXPECT_EQ(f.fluid.step(dt), 0);
-  }
-  VecDestroy(&source);
-  VecDestroy(&coefficient);
-  VecDestroy(&cell_velocity);
+  steps_against_fixed_particles(f.fluid, K, dt, steps, explicit_only);
   PetscReal speed;
   VecNorm(f.fluid.velocity()[0], NORM_INFINITY, &speed);
   PetscReal lowest;
@@ -312,17 +319,7 @@ void bed_pressure_gradient() {
   EXPECT_EQ(f.setup(PETSC_COMM_WORLD), 0);
   EXPECT_EQ(set_fraction(f, [&](const Vec3 &) { return eps; }), 0);
   EXPECT_EQ(f.fluid.initialize(), 0);
-  Vec source, coefficient, cell_velocity;
-  DMCreateGlobalVector(f.fluid.vector_dm(), &source);
-  DMCreateGlobalVector(f.fluid.vector_dm(), &cell_velocity);
-  DMCreateGlobalVector(f.grid.cell_dm(), &coefficient);
-  VecSet(coefficient, K);
-  for (int n = 0; n < 3; ++n) {
-    EXPECT_EQ(f.fluid.cell_velocity(cell_velocity), 0);
-    VecAXPBY(source, -K, 0.0, cell_velocity);
-    EXPECT_EQ(f.fluid.set_momentum_exchange(source, coefficient), 0);
-    EXPECT_EQ(f.fluid.step(dt), 0);
-  }
+  steps_against_fixed_particles(f.fluid, K, dt, 3, false);
   // The gradient between cells 4 and 11 (away from the inflow and outflow sides).
   Vec natural;
   DMDACreateNaturalVector(f.grid.cell_dm(), &natural);
@@ -348,9 +345,6 @@ void bed_pressure_gradient() {
               gradient, expected, std::abs(gradient / expected - 1));
   EXPECT_NEAR(gradient, expected, 1e-9 * std::abs(expected));
   VecDestroy(&natural);
-  VecDestroy(&source);
-  VecDestroy(&coefficient);
-  VecDestroy(&cell_velocity);
 }
 
 }  // namespace
