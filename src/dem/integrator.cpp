@@ -5,17 +5,38 @@
 
 namespace talus::dem {
 
+namespace {
+
+bool isotropic(const Vec3 &I) { return I.x() == I.y() && I.y() == I.z(); }
+
+// The rotation by the vector `angle` (about angle/|angle| by |angle|) as a quaternion. A DEM
+// step turns a sphere by a small angle, where the series of cos and sin(x)/x of the half
+// angle x are exact to rounding (the first omitted terms are below 1e-20 for x < 0.01), so
+// the common case needs no sincos.
+Quat rotation_by(const Vec3 &angle) {
+  const PetscReal x2 = 0.25 * angle.squaredNorm();
+  if (x2 >= 1e-4) {
+    const PetscReal a = std::sqrt(4.0 * x2);
+    return Quat(Eigen::AngleAxisd(a, angle / a));
+  }
+  const PetscReal c = 1.0 - x2 / 2 * (1.0 - x2 / 12 * (1.0 - x2 / 30 * (1.0 - x2 / 56)));
+  const PetscReal sinc = 1.0 - x2 / 6 * (1.0 - x2 / 20 * (1.0 - x2 / 42));
+  const Vec3 v = 0.5 * sinc * angle;
+  return Quat(c, v.x(), v.y(), v.z());
+}
+
+}  // namespace
+
 Vec3 angular_velocity_of(const Quat &q, const Vec3 &L, const Vec3 &I) {
-  if (I.x() == I.y() && I.y() == I.z()) return L / I.x();  // spheres: no frame change needed
+  if (isotropic(I)) return L / I.x();  // spheres: no frame change needed
   const Eigen::Matrix3d R = q.toRotationMatrix();
   return R * (R.transpose() * L).cwiseQuotient(I);
 }
 
 void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
-  if (I.x() == I.y() && I.y() == I.z()) {  // isotropic: one rotation about omega = L / I
-    const Vec3 w = L / I.x();
-    const PetscReal angle = w.norm() * dt;
-    if (angle > 0) *q = (Quat(Eigen::AngleAxisd(angle, w / w.norm())) * *q).normalized();
+  if (isotropic(I)) {  // isotropic: one rotation about omega = L / I
+    const Vec3 angle = L * (dt / I.x());
+    if (angle.squaredNorm() > 0) *q = (rotation_by(angle) * *q).normalized();
     return;
   }
   Vec3 Lb = q->conjugate() * L;  // body-frame angular momentum
@@ -39,10 +60,12 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
 void kick(Bodies &b, PetscInt owned, PetscReal h, const Vec3 &gravity) {
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
-    b.velocity[i] += h * (b.force[i] / b.mass[i] + gravity);
+    b.velocity[i] += (h / b.mass[i]) * b.force[i] + h * gravity;
     b.angular_momentum[i] += h * b.torque[i];
-    b.angular_velocity[i] =
-        angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+    const Vec3 &I = b.principal_moments[i];
+    b.angular_velocity[i] = isotropic(I) ? Vec3((1.0 / I.x()) * b.angular_momentum[i])
+                                         : angular_velocity_of(b.orientation[i],
+                                                               b.angular_momentum[i], I);
   }
 }
 
@@ -51,8 +74,10 @@ void drift(Bodies &b, PetscInt owned, PetscReal dt) {
     if (b.flags[i] & kFrozen) continue;
     b.position[i] += dt * b.velocity[i];
     free_rotation(&b.orientation[i], b.angular_momentum[i], b.principal_moments[i], dt);
-    b.angular_velocity[i] =
-        angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+    // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
+    if (!isotropic(b.principal_moments[i]))
+      b.angular_velocity[i] =
+          angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
   }
 }
 

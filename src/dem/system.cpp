@@ -74,27 +74,29 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   const Spheres &s = particles_.spheres();
   NeighborList &nl = neighbors_;
   const std::size_t npairs = nl.first.size(), nwalls = nl.wall_sphere.size();
+  // Capacity for every candidate; the batch keeps its storage between steps.
   batch_.resize(npairs + nwalls);
   contact_point_.resize(npairs + nwalls);
   candidate_.resize(npairs + nwalls);
+  body_i_.resize(npairs + nwalls);
+  body_j_.resize(npairs + nwalls);
   // Infinite mass for frozen bodies: the other body sees a fixed obstacle.
   auto inverse_mass = [&](PetscInt body) { return (b.flags[body] & kFrozen) ? 0.0 : 1.0 / b.mass[body]; };
-  auto inverse_rolling = [&](PetscInt body, PetscReal r) {
-    return (b.flags[body] & kFrozen) ? 0.0 : 1.0 / (1.4 * b.mass[body] * r * r);
-  };
   std::size_t n = 0;
   for (std::size_t k = 0; k < npairs; ++k) {
     const PetscInt i = nl.first[k], j = nl.second[k];
     const Vec3 d = s.position[i] - s.position[j];
-    const PetscReal dist = d.norm(), ri = s.radius[i], rj = s.radius[j];
-    const PetscReal overlap = ri + rj - dist;
-    if (overlap <= 0) {
+    const PetscReal ri = s.radius[i], rj = s.radius[j], reach = ri + rj;
+    const PetscReal dist2 = d.squaredNorm();
+    if (dist2 >= reach * reach) {
       nl.pair_history[k] = ContactHistory{};
       continue;
     }
+    const PetscReal dist = std::sqrt(dist2), overlap = reach - dist;
     const PetscInt bi = s.body[i], bj = s.body[j];
     const Vec3 normal = d / dist;
     const Vec3 c = s.position[i] - (ri - 0.5 * overlap) * normal;
+    const PetscReal inv_i = inverse_mass(bi), inv_j = inverse_mass(bj);
     batch_.normal[n] = normal;
     batch_.overlap[n] = overlap;
     batch_.velocity[n] = b.velocity[bi] + b.angular_velocity[bi].cross(c - b.position[bi]) -
@@ -103,13 +105,18 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     batch_.omega_j[n] = b.angular_velocity[bj];
     batch_.radius_i[n] = ri;
     batch_.radius_j[n] = rj;
-    batch_.effective_radius[n] = ri * rj / (ri + rj);
-    batch_.effective_mass[n] = 1.0 / (inverse_mass(bi) + inverse_mass(bj));
-    batch_.rolling_inertia[n] = 1.0 / (inverse_rolling(bi, ri) + inverse_rolling(bj, rj));
+    batch_.effective_radius[n] = ri * rj / reach;
+    batch_.effective_mass[n] = 1.0 / (inv_i + inv_j);
+    // I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2))
+    batch_.rolling_inertia[n] = 1.4 * ri * ri * rj * rj / (inv_i * rj * rj + inv_j * ri * ri);
     batch_.pair[n] = &materials_.pair(s.material[i], s.material[j]);
     batch_.history[n] = nl.pair_history[k];
+    batch_.torque_i[n].setZero();
+    batch_.torque_j[n].setZero();
     contact_point_[n] = c;
     candidate_[n] = static_cast<PetscInt>(k);
+    body_i_[n] = bi;
+    body_j_[n] = bj;
     ++n;
   }
   const std::size_t n_sphere_contacts = n;
@@ -135,14 +142,17 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     batch_.rolling_inertia[n] = 1.4 * b.mass[bi] * s.radius[i] * s.radius[i];
     batch_.pair[n] = &materials_.pair(s.material[i], w.material());
     batch_.history[n] = nl.wall_history[k];
+    batch_.torque_i[n].setZero();
+    batch_.torque_j[n].setZero();
     contact_point_[n] = wc.point;
     candidate_[n] = static_cast<PetscInt>(k);
+    body_i_[n] = bi;
+    body_j_[n] = -1;
     ++n;
   }
   batch_.resize(n);
   contact_->compute(batch_, dt);
   cohesion_->compute(batch_);
-  for (std::size_t c = 0; c < n; ++c) batch_.torque_i[c].setZero(), batch_.torque_j[c].setZero();
   rolling_->compute(batch_, dt);
 
   stats_ = ContactStats{};
@@ -152,20 +162,16 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     const Vec3 &f = batch_.force[c], &p = contact_point_[c];
     stats_.max_overlap = std::max(stats_.max_overlap, batch_.overlap[c]);
     stats_.max_normal_force = std::max(stats_.max_normal_force, batch_.normal_force[c]);
+    const PetscInt bi = body_i_[c];
+    b.force[bi] += f;
+    b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
     if (c < n_sphere_contacts) {
-      const PetscInt k = candidate_[c];
-      const PetscInt bi = s.body[nl.first[k]], bj = s.body[nl.second[k]];
-      b.force[bi] += f;
-      b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
+      const PetscInt bj = body_j_[c];
       b.force[bj] -= f;
       b.torque[bj] += (p - b.position[bj]).cross(-f) + batch_.torque_j[c];
-      nl.pair_history[k] = batch_.history[c];
+      nl.pair_history[candidate_[c]] = batch_.history[c];
     } else {
-      const PetscInt k = candidate_[c];
-      const PetscInt bi = s.body[nl.wall_sphere[k]];
-      b.force[bi] += f;
-      b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
-      nl.wall_history[k] = batch_.history[c];
+      nl.wall_history[candidate_[c]] = batch_.history[c];
     }
   }
   forces_ready_ = true;
@@ -205,13 +211,13 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   PetscReal wall_speed = 0.0;
   for (const auto &w : walls_) wall_speed = std::max(wall_speed, w->velocity().norm());
   // MPI_MIN of (r, m, -v): one reduction per step.
-  std::vector<PetscReal> reduce(2 * nm + 1);
+  std::vector<PetscReal> &reduce = limit_reduce_;
+  reduce.resize(2 * nm + 1);
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
   std::copy(limit_mass_.begin(), limit_mass_.end(), reduce.begin() + nm);
   reduce[2 * nm] = -vmax;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 1, MPIU_REAL, MPI_MIN, comm_));
-  const std::vector<PetscReal> rmin(reduce.begin(), reduce.begin() + nm);
-  const std::vector<PetscReal> mmin(reduce.begin() + nm, reduce.begin() + 2 * nm);
+  const PetscReal *rmin = reduce.data(), *mmin = reduce.data() + nm;
   vmax = -reduce[2 * nm];
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
   auto consider = [&](int a, int c, PetscReal R, PetscReal m, PetscReal r_small) {
@@ -243,13 +249,19 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
     }
     for (const auto &w : walls_) consider(a, w->material(), rmin[a], mmin[a], rmin[a]);
   }
+  limit_ = *info;
+  limit_steps_ = steps_;
+  limit_checked_layout_ = particles_.layout_version();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode DemSystem::step(PetscReal dt) {
-  StepLimitInfo limit;
+  StepLimitInfo limit = limit_;
   PetscFunctionBeginUser;
-  PetscCall(stable_step(&limit));
+  // The driver asks for the limit right before each step: reuse it unless bodies moved or
+  // changed since (a collective decision: every rank steps in lock-step).
+  if (limit_steps_ != steps_ || limit_checked_layout_ != particles_.layout_version())
+    PetscCall(stable_step(&limit));
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
              "(%s, sphere radius %g m, impact speed %g m/s: contact time %g s, Rayleigh time "
@@ -277,6 +289,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
   kick(b, owned, 0.5 * dt, gravity_);
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
+  ++steps_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

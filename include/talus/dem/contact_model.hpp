@@ -17,6 +17,7 @@
 #pragma once
 #include <petscsys.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,8 +55,14 @@ struct ContactBatch {
   std::vector<PetscReal> normal_stiffness;  // dF_n/d(overlap) (N/m), for rolling springs
   std::vector<Vec3> torque_i, torque_j;
 
-  std::size_t size() const { return overlap.size(); }
+  // Number of contacts in the batch. The columns may be longer: resize only grows them, so a
+  // batch reused every step neither reallocates nor clears its storage (entries past a
+  // previous size keep stale values until the contact loop writes them).
+  std::size_t size() const { return count_; }
   void resize(std::size_t n);
+
+ private:
+  std::size_t count_ = 0;
 };
 
 // Normal and tangential force law with the Coulomb limit.
@@ -103,8 +110,25 @@ const CohesionModelRegistry &cohesion_models();
 // the stored displacement onto the current tangent plane (keeping its length), adds
 // v_t dt, and returns the tangential force -k_t xi - c_t v_t limited to mu |F_n|; when
 // sliding, the displacement is reset to the one whose spring force equals the limit.
-Vec3 tangential_spring_force(Vec3 *displacement, const Vec3 &normal, const Vec3 &tangential_velocity,
-                             PetscReal stiffness, PetscReal damping, PetscReal friction,
-                             PetscReal normal_force, PetscReal dt);
+// Inline: it runs once per contact per step inside the models' loops.
+inline Vec3 tangential_spring_force(Vec3 *displacement, const Vec3 &normal,
+                                    const Vec3 &tangential_velocity, PetscReal stiffness,
+                                    PetscReal damping, PetscReal friction, PetscReal normal_force,
+                                    PetscReal dt) {
+  // The contact plane turns with the bodies: project the stored displacement onto the current
+  // plane and keep its length, so rotation alone neither creates nor destroys spring energy.
+  Vec3 xi = *displacement - normal * normal.dot(*displacement);
+  const PetscReal before2 = displacement->squaredNorm(), after2 = xi.squaredNorm();
+  if (after2 > 0) xi *= std::sqrt(before2 / after2);
+  xi += tangential_velocity * dt;
+  Vec3 f = -stiffness * xi - damping * tangential_velocity;
+  const PetscReal limit = friction * normal_force, magnitude2 = f.squaredNorm();
+  if (magnitude2 > limit * limit) {
+    f *= magnitude2 > 0 ? limit / std::sqrt(magnitude2) : 0.0;
+    xi = stiffness > 0 ? Vec3(-f / stiffness) : Vec3::Zero();
+  }
+  *displacement = xi;
+  return f;
+}
 
 }  // namespace talus::dem

@@ -104,6 +104,7 @@ class DemSystem {
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)
+  std::vector<PetscInt> body_i_, body_j_;  // batch entry -> the two bodies (-1: a wall)
   ContactStats stats_;
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   PetscReal skin_fraction_ = 0.5;
@@ -115,6 +116,11 @@ class DemSystem {
   // store layout it was computed for.
   std::vector<PetscReal> limit_radius_, limit_mass_;
   std::uint64_t limit_layout_ = ~std::uint64_t(0);
+  std::vector<PetscReal> limit_reduce_;
+  // The last limit computed, for the step count and store layout it was computed at.
+  StepLimitInfo limit_;
+  PetscInt steps_ = 0, limit_steps_ = -1;
+  std::uint64_t limit_checked_layout_ = ~std::uint64_t(0);
   PetscLogEvent contact_event_ = -1, integrate_event_ = -1;
 };
 

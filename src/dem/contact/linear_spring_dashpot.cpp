@@ -54,13 +54,17 @@ class LinearSpringDashpot final : public ContactModel {
   }
 
   void compute(ContactBatch &b, PetscReal dt) const override {
+    // Contacts of one material pair share the damping ratio: recomputed when the pair changes.
+    const PairProperties *last = nullptr;
+    PetscReal h = 0.0;
     for (std::size_t k = 0; k < b.size(); ++k) {
       const PairProperties &p = *b.pair[k];
+      if (&p != last) h = damping_ratio(p), last = &p;
       const Vec3 &n = b.normal[k];
       const PetscReal m = b.effective_mass[k];
       const PetscReal kn = normal_stiffness(p, b.effective_radius[k]);
       const PetscReal s0 = 1.0 / (2.0 * (1.0 + p.mean_poisson_ratio));
-      const PetscReal cn = 2.0 * damping_ratio(p) * std::sqrt(m * kn);
+      const PetscReal cn = 2.0 * h * std::sqrt(m * kn);
       const PetscReal vn = b.velocity[k].dot(n);
       const Vec3 vt = b.velocity[k] - vn * n;
       const PetscReal fn = kn * b.overlap[k] - cn * vn;

@@ -1,6 +1,5 @@
 // Fills the contact, rolling and cohesion model registries from their .def lists, and holds
-// what every contact law shares: the batch container and the tangential spring with the
-// Coulomb limit (see include/talus/dem/contact_model.hpp).
+// what every contact law shares: the batch container (see include/talus/dem/contact_model.hpp).
 #include <cmath>
 
 #include "talus/dem/contact_model.hpp"
@@ -52,6 +51,8 @@ const CohesionModelRegistry &cohesion_models() {
 }
 
 void ContactBatch::resize(std::size_t n) {
+  count_ = n;
+  if (n <= overlap.size()) return;
   for (auto *v : {&normal, &velocity, &omega_i, &omega_j, &force, &torque_i, &torque_j})
     v->resize(n);
   for (auto *v : {&overlap, &radius_i, &radius_j, &effective_radius, &effective_mass,
@@ -59,25 +60,6 @@ void ContactBatch::resize(std::size_t n) {
     v->resize(n);
   pair.resize(n);
   history.resize(n);
-}
-
-Vec3 tangential_spring_force(Vec3 *displacement, const Vec3 &normal, const Vec3 &tangential_velocity,
-                             PetscReal stiffness, PetscReal damping, PetscReal friction,
-                             PetscReal normal_force, PetscReal dt) {
-  // The contact plane turns with the bodies: project the stored displacement onto the current
-  // plane and keep its length, so rotation alone neither creates nor destroys spring energy.
-  Vec3 xi = *displacement - normal * normal.dot(*displacement);
-  const PetscReal before = displacement->norm(), after = xi.norm();
-  if (after > 0) xi *= before / after;
-  xi += tangential_velocity * dt;
-  Vec3 f = -stiffness * xi - damping * tangential_velocity;
-  const PetscReal limit = friction * normal_force, magnitude = f.norm();
-  if (magnitude > limit) {
-    f *= magnitude > 0 ? limit / magnitude : 0.0;
-    xi = stiffness > 0 ? Vec3(-f / stiffness) : Vec3::Zero();
-  }
-  *displacement = xi;
-  return f;
 }
 
 }  // namespace talus::dem
