@@ -1,4 +1,4 @@
-// Multi-level hashed linked cells and the Verlet list (see include/talus/dem/neighbor_list.hpp).
+// Multi-level linked cells (dense counting-sort grids) and the Verlet list (see include/talus/dem/neighbor_list.hpp).
 #include "talus/dem/neighbor_list.hpp"
 
 #include <algorithm>
@@ -10,16 +10,7 @@ namespace talus::dem {
 
 namespace {
 
-constexpr int kMaxLevels = 8;          // radius ratio up to 2^8 between the largest and smallest
-constexpr std::int64_t kCellBias = 1 << 20;  // cell coordinates in (-2^20, 2^20) per direction
-
-inline std::int64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
-  return ((ix + kCellBias) << 42) | ((iy + kCellBias) << 21) | (iz + kCellBias);
-}
-inline std::size_t bucket_of(std::int64_t key, std::size_t mask) {
-  return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 20) &
-         mask;
-}
+constexpr int kMaxLevels = 8;  // radius ratio up to 2^8 between the largest and smallest
 inline bool has_history(const ContactHistory &h) {
   return h.tangential.squaredNorm() > 0 || h.rolling.squaredNorm() > 0;
 }
@@ -100,6 +91,41 @@ void NeighborList::unpack_history(std::span<const HistoryRecord> records) {
   imported_.insert(imported_.end(), records.begin(), records.end());
 }
 
+void CellGrid::build(std::span<const Vec3> points, std::span<const PetscInt> members,
+                     PetscReal min_cell) {
+  const std::size_t m = members.size();
+  Vec3 lo = Vec3::Constant(PETSC_MAX_REAL), hi = Vec3::Constant(-PETSC_MAX_REAL);
+  for (PetscInt i : members) lo = lo.cwiseMin(points[i]), hi = hi.cwiseMax(points[i]);
+  if (m == 0) lo = hi = Vec3::Zero();
+  origin = lo;
+  // No reach (no spheres, as on an empty rank): any cell will do, but it must be positive.
+  cell = min_cell > 0 ? min_cell : 1.0;
+  const double max_cells = 2.0 * static_cast<double>(m) + 64.0;
+  for (;;) {
+    double total = 1.0;
+    for (int d = 0; d < 3; ++d) total *= std::floor((hi[d] - lo[d]) / cell) + 1.0;
+    if (total <= max_cells) break;
+    cell *= std::max(1.01, std::cbrt(total / max_cells));
+  }
+  for (int d = 0; d < 3; ++d) dims[d] = static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell)) + 1;
+  const std::size_t ncells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
+  start.assign(ncells + 1, 0);
+  cell_of_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Vec3 &x = points[members[k]];
+    cell_of_[k] = index(coordinate(x.x(), 0), coordinate(x.y(), 1), coordinate(x.z(), 2));
+    ++start[cell_of_[k] + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+  items.resize(m);
+  // Fill back to front from the cell ends (start[c + 1] is the end of cell c), so the fill
+  // needs no second array and members keep their relative order within a cell; start[c + 1]
+  // then holds the beginning of cell c, shifted down to CSR form.
+  for (std::size_t k = m; k-- > 0;) items[--start[cell_of_[k] + 1]] = members[k];
+  for (std::size_t c = 0; c < ncells; ++c) start[c] = start[c + 1];
+  start[ncells] = static_cast<PetscInt>(m);
+}
+
 void NeighborList::bin_levels(const ParticleStore &store, PetscReal skin) {
   const Spheres &s = store.spheres();
   const PetscInt n = store.total_spheres();
@@ -122,33 +148,30 @@ void NeighborList::bin_levels(const ParticleStore &store, PetscReal skin) {
     level.max_radius = std::max(level.max_radius, s.radius[i]);
     level.spheres.push_back(i);
   }
-  std::vector<PetscInt> sorted;
-  for (auto &level : levels_) {
-    const std::size_t m = level.spheres.size();
-    level.cell = 2.0 * level.max_radius + skin;
-    std::size_t buckets = 16;
-    while (buckets < 2 * m) buckets *= 2;
-    level.bucket_start.assign(buckets + 1, 0);
-    level.cell_keys.resize(m);
-    if (m == 0) continue;
-    std::vector<std::int64_t> keys(m);
-    for (std::size_t k = 0; k < m; ++k) {
-      const Vec3 &x = s.position[level.spheres[k]];
-      keys[k] = pack_cell(static_cast<std::int64_t>(std::floor(x.x() / level.cell)),
-                          static_cast<std::int64_t>(std::floor(x.y() / level.cell)),
-                          static_cast<std::int64_t>(std::floor(x.z() / level.cell)));
-      ++level.bucket_start[bucket_of(keys[k], buckets - 1) + 1];
-    }
-    for (std::size_t b = 0; b < buckets; ++b) level.bucket_start[b + 1] += level.bucket_start[b];
-    sorted.assign(m, 0);
-    std::vector<PetscInt> fill(level.bucket_start.begin(), level.bucket_start.end() - 1);
-    for (std::size_t k = 0; k < m; ++k) {
-      const PetscInt slot = fill[bucket_of(keys[k], buckets - 1)]++;
-      sorted[slot] = level.spheres[k];
-      level.cell_keys[slot] = keys[k];
-    }
-    level.spheres.swap(sorted);
+  for (auto &level : levels_)
+    level.grid.build(s.position, level.spheres, 2.0 * level.max_radius + skin);
+}
+
+inline void NeighborList::consider_pair(const ParticleStore &store, PetscInt i, PetscInt j) {
+  const Spheres &s = store.spheres();
+  const Bodies &b = store.bodies();
+  const PetscInt owned = store.owned_spheres();
+  const PetscInt bi = s.body[i], bj = s.body[j];
+  const std::int64_t id_i = b.id[bi], id_j = b.id[bj];
+  if (id_j == id_i) return;  // same body (or its own periodic image)
+  // Owned-ghost pairs belong to the rank owning the lower-id body, ghost-ghost to none (the
+  // rule of include/talus/parallel/halo.hpp: computes_contact).
+  if (i >= owned || j >= owned) {
+    if (i >= owned && j >= owned) return;
+    if ((i < owned) != (id_i < id_j)) return;
   }
+  if ((b.flags[bi] & kFrozen) && (b.flags[bj] & kFrozen)) return;
+  const PetscReal reach = s.radius[i] + s.radius[j] + skin_;
+  if ((s.position[j] - s.position[i]).squaredNorm() >= reach * reach) return;
+  // Oriented by body id, not by memory or cell order: each contact is then evaluated with the
+  // same operands whatever the rank count or the order of the store (rank-independent forces).
+  first.push_back(id_i < id_j ? i : j);
+  second.push_back(id_i < id_j ? j : i);
 }
 
 PetscErrorCode NeighborList::build(const ParticleStore &store,
@@ -169,57 +192,52 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
                  "step is unstable (check the time step against the contact time)",
                  i, (long long)b.id[s.body[i]]);
   bin_levels(store, skin);
-  for (const auto &level : levels_)
-    for (PetscInt i : level.spheres)
-      PetscCheck(std::abs(s.position[i].maxCoeff()) / level.cell < kCellBias - 2 &&
-                     std::abs(s.position[i].minCoeff()) / level.cell < kCellBias - 2,
-                 PETSC_COMM_SELF, PETSC_ERR_SUP,
-                 "Sphere %" PetscInt_FMT " at (%g, %g, %g) is more than 10^6 cells from the "
-                 "origin; the neighbour grid cannot address it",
-                 i, (double)s.position[i].x(), (double)s.position[i].y(), (double)s.position[i].z());
 
   first.clear();
   second.clear();
-  for (PetscInt i = 0; i < n; ++i) {
-    const int li = level_of_[i];
-    const Vec3 &xi = s.position[i];
-    const PetscReal ri = s.radius[i];
-    const std::int64_t id_i = b.id[s.body[i]];
-    const bool frozen_i = b.flags[s.body[i]] & kFrozen;
-    for (int lj = li; lj < static_cast<int>(levels_.size()); ++lj) {
+  const int nlevels = static_cast<int>(levels_.size());
+  for (int li = 0; li < nlevels; ++li) {
+    const CellGrid &g = levels_[li].grid;
+    // Same level, cell by cell: pairs within a cell once, and with the 13 cells after it
+    // (the half of the 26 neighbours with a positive offset in (z, y, x) order).
+    for (std::int64_t iz = 0; iz < g.dims[2]; ++iz)
+      for (std::int64_t iy = 0; iy < g.dims[1]; ++iy)
+        for (std::int64_t ix = 0; ix < g.dims[0]; ++ix) {
+          const std::int64_t c = g.index(ix, iy, iz);
+          const PetscInt c0 = g.start[c], c1 = g.start[c + 1];
+          if (c0 == c1) continue;
+          for (PetscInt a = c0; a < c1; ++a)
+            for (PetscInt e = a + 1; e < c1; ++e) consider_pair(store, g.items[a], g.items[e]);
+          for (int dz = 0; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;
+                const std::int64_t jx = ix + dx, jy = iy + dy, jz = iz + dz;
+                if (jx < 0 || jx >= g.dims[0] || jy < 0 || jy >= g.dims[1] || jz >= g.dims[2])
+                  continue;
+                const std::int64_t cn = g.index(jx, jy, jz);
+                for (PetscInt a = c0; a < c1; ++a)
+                  for (PetscInt e = g.start[cn]; e < g.start[cn + 1]; ++e)
+                    consider_pair(store, g.items[a], g.items[e]);
+              }
+        }
+    // Smaller levels: each sphere of this level searches the box it can reach.
+    for (int lj = li + 1; lj < nlevels; ++lj) {
       const Level &level = levels_[lj];
       if (level.spheres.empty()) continue;
-      const std::size_t mask = level.bucket_start.size() - 2;
-      const PetscReal reach = ri + level.max_radius + skin;
-      std::int64_t lo[3], hi[3];
-      for (int d = 0; d < 3; ++d) {
-        lo[d] = static_cast<std::int64_t>(std::floor((xi[d] - reach) / level.cell));
-        hi[d] = static_cast<std::int64_t>(std::floor((xi[d] + reach) / level.cell));
-      }
-      for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
-        for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
-          for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz) {
-            const std::int64_t key = pack_cell(ix, iy, iz);
-            const std::size_t bucket = bucket_of(key, mask);
-            for (PetscInt k = level.bucket_start[bucket]; k < level.bucket_start[bucket + 1]; ++k) {
-              if (level.cell_keys[k] != key) continue;  // another cell in the same bucket
-              const PetscInt j = level.spheres[k];
-              if (lj == li && j <= i) continue;  // each same-level pair once
-              const std::int64_t id_j = b.id[s.body[j]];
-              if (id_j == id_i) continue;  // same body (or its own periodic image)
-              // Owned-ghost pairs belong to the rank owning the lower-id body, ghost-ghost to
-              // none (the rule of include/talus/parallel/halo.hpp: computes_contact).
-              if (i >= owned || j >= owned) {
-                if (i >= owned && j >= owned) continue;
-                if ((i < owned) != (id_i < id_j)) continue;
-              }
-              if (frozen_i && (b.flags[s.body[j]] & kFrozen)) continue;
-              const PetscReal reach_ij = ri + s.radius[j] + skin;
-              if ((s.position[j] - xi).squaredNorm() >= reach_ij * reach_ij) continue;
-              first.push_back(i);
-              second.push_back(j);
+      const CellGrid &h = level.grid;
+      for (PetscInt i : levels_[li].spheres) {
+        const Vec3 &xi = s.position[i];
+        const PetscReal reach = s.radius[i] + level.max_radius + skin;
+        std::int64_t lo[3], hi[3];
+        for (int d = 0; d < 3; ++d) lo[d] = h.coordinate(xi[d] - reach, d), hi[d] = h.coordinate(xi[d] + reach, d);
+        for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
+          for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
+            for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix) {
+              const std::int64_t c = h.index(ix, iy, iz);
+              for (PetscInt e = h.start[c]; e < h.start[c + 1]; ++e) consider_pair(store, i, h.items[e]);
             }
-          }
+      }
     }
   }
   pair_history.assign(first.size(), ContactHistory{});

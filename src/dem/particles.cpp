@@ -111,6 +111,22 @@ PetscErrorCode ParticleStore::remove_bodies(std::span<const PetscInt> indices) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode ParticleStore::reorder_bodies(std::span<const PetscInt> order) {
+  PetscFunctionBeginUser;
+  PetscCheck(total_bodies() == owned_bodies_ && total_spheres() == owned_spheres_, PETSC_COMM_SELF,
+             PETSC_ERR_ORDER, "Clear the ghost particles before reordering owned bodies");
+  PetscCheck(static_cast<PetscInt>(order.size()) == owned_bodies_, PETSC_COMM_SELF,
+             PETSC_ERR_ARG_SIZ, "A body order of %zu entries for %" PetscInt_FMT " bodies",
+             order.size(), owned_bodies_);
+  bodies_.for_each_field([&](auto &column) {
+    auto permuted = column;
+    for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = column[order[k]];
+    column.swap(permuted);
+  });
+  rebuild_owned_spheres();
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 void ParticleStore::rebuild_owned_spheres() {
   spheres_.for_each_field([](auto &column) { column.clear(); });
   for (PetscInt b = 0; b < owned_bodies_; ++b) append_spheres_of(b);

@@ -40,6 +40,10 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
   PetscCall(opt::real(PetscOptionsObject, "-dem_dt_reference_speed",
                       "Lowest impact speed for the Hertz contact time of the step limit (m/s)",
                       reference_speed_, &reference_speed_, opt::Positive));
+  PetscCall(opt::integer(PetscOptionsObject, "-dem_sort_interval",
+                         "Neighbour-list builds between spatial re-orderings of the bodies in "
+                         "memory (0: never)",
+                         sort_interval_, &sort_interval_, 0));
   PetscOptionsEnd();
   gravity_ = Vec3(g[0], g[1], g[2]);
   PetscCall(contact_models().create(comm, contact, &contact_));
@@ -57,6 +61,19 @@ PetscReal DemSystem::skin() const {
   PetscReal rmin = PETSC_MAX_REAL;
   for (PetscReal x : r) rmin = std::min(rmin, x);
   return r.empty() ? 0.0 : skin_fraction_ * rmin;
+}
+
+PetscErrorCode DemSystem::sort_bodies() {
+  PetscFunctionBeginUser;
+  particles_.clear_ghosts();
+  const Bodies &b = particles_.bodies();
+  sort_members_.resize(particles_.owned_bodies());
+  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) sort_members_[i] = i;
+  // Cells of the largest body's reach: bodies of one cell are contact candidates of each other.
+  sort_grid_.build(b.position, sort_members_, 2.0 * particles_.max_bounding_radius() + skin());
+  PetscCall(particles_.reorder_bodies(sort_grid_.items));
+  next_sort_build_ = neighbors_.builds() + sort_interval_;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode DemSystem::refresh_neighbors() {
@@ -182,6 +199,15 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
 
 PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   PetscFunctionBeginUser;
+  PetscCall(compute_limit(true, info));
+  limit_ = *info;
+  limit_steps_ = steps_;
+  limit_checked_layout_ = particles_.layout_version();
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode DemSystem::compute_limit(bool collective, StepLimitInfo *info) {
+  PetscFunctionBeginUser;
   *info = StepLimitInfo{};
   const Bodies &b = particles_.bodies();
   const Spheres &s = particles_.spheres();
@@ -216,7 +242,8 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
   std::copy(limit_mass_.begin(), limit_mass_.end(), reduce.begin() + nm);
   reduce[2 * nm] = -vmax;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 1, MPIU_REAL, MPI_MIN, comm_));
+  if (collective)
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 1, MPIU_REAL, MPI_MIN, comm_));
   const PetscReal *rmin = reduce.data(), *mmin = reduce.data() + nm;
   vmax = -reduce[2 * nm];
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
@@ -249,19 +276,21 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
     }
     for (const auto &w : walls_) consider(a, w->material(), rmin[a], mmin[a], rmin[a]);
   }
-  limit_ = *info;
-  limit_steps_ = steps_;
-  limit_checked_layout_ = particles_.layout_version();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode DemSystem::step(PetscReal dt) {
   StepLimitInfo limit = limit_;
   PetscFunctionBeginUser;
-  // The driver asks for the limit right before each step: reuse it unless bodies moved or
-  // changed since (a collective decision: every rank steps in lock-step).
-  if (limit_steps_ != steps_ || limit_checked_layout_ != particles_.layout_version())
+  // The driver asks for the (collective) limit right before each step: reuse it. Bodies added
+  // since on this rank are checked locally, without a reduction, since ranks may differ there.
+  if (limit_steps_ != steps_) {
     PetscCall(stable_step(&limit));
+  } else if (limit_checked_layout_ != particles_.layout_version()) {
+    StepLimitInfo local;
+    PetscCall(compute_limit(false, &local));
+    if (local.dt < limit.dt) limit = local;
+  }
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
              "(%s, sphere radius %g m, impact speed %g m/s: contact time %g s, Rayleigh time "
@@ -283,6 +312,11 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
+  // Re-sort when the list must be rebuilt anyway: the new layout makes it stale on this rank,
+  // so a parallel exchange (after_drift_) also rebuilds its halo and migrates from scratch.
+  if (sort_interval_ > 0 && neighbors_.builds() >= next_sort_build_ &&
+      neighbors_.stale(particles_, walls_))
+    PetscCall(sort_bodies());
   if (after_drift_) PetscCall(after_drift_());
   PetscCall(compute_forces(dt));
   if (after_forces_) PetscCall(after_forces_());

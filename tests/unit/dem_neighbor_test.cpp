@@ -51,6 +51,38 @@ TEST(DemNeighbor, MatchesBruteForceAtTenToOneSizeRatio) {
   EXPECT_EQ(nl.wall_sphere.size(), near_floor);
 }
 
+// A dense grid over a box 10^4 times the sphere size would have 10^12 cells: the grid takes
+// larger cells instead (at most ~2 per sphere) and must still find every pair, including
+// those of a tight cluster far from the rest.
+TEST(DemNeighbor, SparseSpheresInAHugeBoxMatchBruteForce) {
+  ParticleStore store;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> far(-5000.0, 5000.0), near(0.0, 3.0);
+  for (int i = 0; i < 400; ++i) {
+    NewBody nb;
+    nb.id = i;
+    nb.diameter = 0.5 + 0.5 * near(rng) / 3.0;
+    nb.density = 1000;
+    nb.position = i < 100 ? Vec3(far(rng), far(rng), far(rng)) : Vec3(near(rng), near(rng), near(rng));
+    ASSERT_EQ(store.add_body(nb), 0);
+  }
+  std::vector<std::unique_ptr<Wall>> walls;
+  NeighborList nl;
+  const double skin = 0.1;
+  ASSERT_EQ(nl.build(store, walls, skin), 0);
+  std::set<std::pair<PetscInt, PetscInt>> found, expected;
+  for (std::size_t k = 0; k < nl.first.size(); ++k)
+    found.insert({std::min(nl.first[k], nl.second[k]), std::max(nl.first[k], nl.second[k])});
+  EXPECT_EQ(found.size(), nl.first.size()) << "a pair listed twice";
+  const auto &s = store.spheres();
+  for (PetscInt i = 0; i < store.total_spheres(); ++i)
+    for (PetscInt j = i + 1; j < store.total_spheres(); ++j)
+      if ((s.position[i] - s.position[j]).norm() < s.radius[i] + s.radius[j] + skin)
+        expected.insert({i, j});
+  EXPECT_GT(expected.size(), 1000u);
+  EXPECT_EQ(found, expected);
+}
+
 TEST(DemNeighbor, StaleAfterHalfSkinAndHistoryFollowsBodies) {
   ParticleStore store;
   for (int i = 0; i < 3; ++i) {

@@ -69,6 +69,45 @@ TEST(DemParticles, ClumpSpheresFollowOrientationAndRemovalKeepsOrder) {
   EXPECT_NEAR(store.spheres().position[3].x(), 20.0, 1e-12);
 }
 
+// Spatial re-ordering (DemSystem, -dem_sort_interval) permutes whole body rows: ids, state
+// and the derived spheres move together.
+TEST(DemParticles, ReorderMovesWholeBodiesAndTheirSpheres) {
+  ParticleStore store;
+  BodyTemplate pair;
+  pair.name = "pair";
+  pair.sphere_offsets = {Vec3(-0.25, 0, 0), Vec3(0.25, 0, 0)};
+  pair.sphere_radii = {0.3, 0.3};
+  pair.unit_volume = 0.2;
+  pair.unit_principal_moments = Vec3(0.01, 0.02, 0.02);
+  const std::int32_t t = store.add_template(pair);
+  for (int i = 0; i < 4; ++i) {
+    NewBody nb;
+    nb.id = 100 + i;
+    nb.template_index = i % 2 ? t : 0;
+    nb.diameter = 1.0 + i;
+    nb.density = 1000;
+    nb.position = Vec3(10.0 * i, 0, 0);
+    nb.velocity = Vec3(0, i, 0);
+    ASSERT_EQ(store.add_body(nb), 0);
+  }
+  const std::vector<PetscInt> order = {2, 0, 3, 1};
+  const std::uint64_t before = store.layout_version();
+  ASSERT_EQ(store.reorder_bodies(order), 0);
+  EXPECT_NE(store.layout_version(), before);
+  const talus::dem::Bodies &b = store.bodies();
+  const talus::dem::Spheres &s = store.spheres();
+  ASSERT_EQ(store.owned_spheres(), 6);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(b.id[k], 100 + order[k]);
+    EXPECT_EQ(b.velocity[k].y(), order[k]);
+    EXPECT_EQ(b.sphere_count[k], order[k] % 2 ? 2 : 1);
+    for (PetscInt q = b.first_sphere[k]; q < b.first_sphere[k] + b.sphere_count[k]; ++q) {
+      EXPECT_EQ(s.body[q], k);
+      EXPECT_NEAR(s.position[q].x(), 10.0 * order[k], 0.5 * (1.0 + order[k]));
+    }
+  }
+}
+
 TEST(DemParticles, GhostsSitAfterOwnedEntries) {
   ParticleStore store;
   NewBody nb;

@@ -156,6 +156,57 @@ TEST(DemSystem, EnergyIsConservedWithoutDampingAndFriction) {
               worst, free_instants, (int)dem.neighbors().builds());
 }
 
+// Re-ordering the bodies in memory by cell (-dem_sort_interval) only permutes rows: with
+// friction and damping (tangential history carried across every re-ordering), bodies end
+// where they end without it, up to rounding (the force sums change order).
+TEST(DemSystem, SortingBodiesInMemoryLeavesTheMotionUnchanged) {
+  auto run = [](const std::string &interval, std::vector<Vec3> *by_id, int *builds) {
+    DemSystem dem;
+    ASSERT_EQ(setup_system(&dem, with(kSoftGlass, {"-dem_restitution 0.5", "-dem_friction 0.5",
+                                                   "-dem_sort_interval " + interval})), 0);
+    const double L = 0.06;
+    dem.walls().push_back(make_plane_wall("floor", 1, Vec3::Zero(), Vec3::UnitZ()));
+    for (int d = 0; d < 2; ++d) {
+      dem.walls().push_back(make_plane_wall("lo", 1, Vec3::Zero(), Vec3::Unit(d)));
+      dem.walls().push_back(make_plane_wall("hi", 1, L * Vec3::Unit(d), -Vec3::Unit(d)));
+    }
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    // Rows in a shuffled spatial order, so the first re-ordering really permutes.
+    std::vector<int> lattice(64);
+    for (int i = 0; i < 64; ++i) lattice[i] = (37 * i) % 64;
+    for (int row = 0; row < 64; ++row) {
+      const int i = lattice[row];
+      NewBody nb;
+      nb.id = row;
+      nb.diameter = 0.01;
+      nb.density = 2500;
+      nb.position = Vec3(0.01 + 0.0125 * (i % 4) + 0.001 * u(rng),
+                         0.01 + 0.0125 * ((i / 4) % 4) + 0.001 * u(rng), 0.01 + 0.0125 * (i / 16));
+      nb.velocity = Vec3(u(rng), u(rng), u(rng));
+      ASSERT_EQ(dem.particles().add_body(nb), 0);
+    }
+    for (int s = 0; s < 10000; ++s) ASSERT_EQ(dem.step(2e-6), 0);
+    const Bodies &b = dem.particles().bodies();
+    by_id->assign(64, Vec3::Zero());
+    for (PetscInt i = 0; i < dem.particles().owned_bodies(); ++i) (*by_id)[b.id[i]] = b.position[i];
+    *builds = (int)dem.neighbors().builds();
+    int moved = 0;  // rows whose body is no longer the one inserted there
+    for (PetscInt i = 0; i < dem.particles().owned_bodies(); ++i) moved += b.id[i] != i;
+    if (interval == "1") EXPECT_GT(moved, 32);
+  };
+  std::vector<Vec3> plain, sorted;
+  int builds_plain, builds_sorted;
+  run("0", &plain, &builds_plain);
+  run("1", &sorted, &builds_sorted);
+  double worst = 0;
+  for (int i = 0; i < 64; ++i) worst = std::max(worst, (plain[i] - sorted[i]).norm());
+  std::printf("sorting: largest position difference %.3g m after %d list builds\n", worst,
+              builds_sorted);
+  EXPECT_GT(builds_sorted, 5);
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(DemSystem, StepAboveContactTimeIsRefusedWithTheOverride) {
   DemSystem dem;
   ASSERT_EQ(setup_system(&dem, kSoftGlass), 0);

@@ -4,10 +4,14 @@
 // rebuilds (matched by SphereKey, so it is also valid after migration).
 //
 // Size ratios (10:1 in the debris valley): spheres are binned into levels by radius (a level
-// spans a factor 2), each level has its own hashed cell grid of cell size 2 r_max(level) +
-// skin, and a sphere searches its own level and every level of smaller spheres over the box
-// it can reach. Cost stays ~ N (no large cells full of small spheres, no quadratic blow-up);
-// the hashed grid needs no dense array over the domain.
+// spans a factor 2), each level has its own cell grid of cell size 2 r_max(level) + skin, and
+// a sphere searches its own level (the half stencil: its own cell and the 13 cells after it,
+// so each pair is met once) and every level of smaller spheres over the box it can reach.
+// Cost stays ~ N (no large cells full of small spheres, no quadratic blow-up).
+// Each grid is a dense array over the bounding box of its spheres, filled by a counting sort
+// (CSR cell starts, no hashing); a grid that would have more than ~2 cells per sphere (a few
+// spheres spread over a large domain) gets larger cells instead, which only adds candidates
+// to the distance test, so no dense array ever outgrows the particle count.
 //
 // Pairs: both spheres of different bodies (ids differ), not both frozen; owned-owned pairs, and
 // owned-ghost pairs only when the owned body has the lower id, so each contact is computed on
@@ -19,6 +23,7 @@
 #pragma once
 #include <petscsys.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -30,6 +35,31 @@
 #include "talus/dem/walls.hpp"
 
 namespace talus::dem {
+
+// Spheres (or bodies) sorted by the cells of a dense grid over their bounding box: a counting
+// sort into CSR cell starts. Used for each level of the neighbour list and for the spatial
+// ordering of the particle store (DemSystem).
+struct CellGrid {
+  Vec3 origin = Vec3::Zero();
+  PetscReal cell = 0.0;
+  std::int64_t dims[3] = {1, 1, 1};
+  std::vector<PetscInt> start;  // CSR: the items of cell c are items[start[c], start[c+1])
+  std::vector<PetscInt> items;  // member indices, sorted by cell
+  // Bins `members` (indices into `points`) with cells of at least `min_cell`, enlarged so
+  // that the grid has at most 2 * members + 64 cells.
+  void build(std::span<const Vec3> points, std::span<const PetscInt> members, PetscReal min_cell);
+  // Cell coordinate along d of a point, clamped to the grid.
+  std::int64_t coordinate(PetscReal x, int d) const {
+    const auto c = static_cast<std::int64_t>(std::floor((x - origin[d]) / cell));
+    return c < 0 ? 0 : (c >= dims[d] ? dims[d] - 1 : c);
+  }
+  std::int64_t index(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
+    return (iz * dims[1] + iy) * dims[0] + ix;
+  }
+
+ private:
+  std::vector<std::int64_t> cell_of_;  // scratch, parallel to members
+};
 
 class NeighborList {
  public:
@@ -78,11 +108,13 @@ class NeighborList {
   std::uint64_t reference_layout_ = ~std::uint64_t(0);
   // Level grids (reused between builds: no allocation once sizes settle).
   struct Level {
-    PetscReal cell = 0.0, max_radius = 0.0;
-    std::vector<PetscInt> spheres;        // members of this level, sorted by hash bucket
-    std::vector<std::int64_t> cell_keys;  // packed cell coordinates, parallel to spheres
-    std::vector<PetscInt> bucket_start;   // CSR over hash buckets
+    PetscReal max_radius = 0.0;
+    std::vector<PetscInt> spheres;  // members of this level
+    CellGrid grid;
   };
+  // Appends the pair (i, j) if it is a candidate: different bodies, the ownership rule, not
+  // both frozen, closer than r_i + r_j + skin.
+  void consider_pair(const ParticleStore &store, PetscInt i, PetscInt j);
   std::vector<Level> levels_;
   std::vector<std::int32_t> level_of_;
   // History carried over a rebuild: (key of pair, history), sorted by key.

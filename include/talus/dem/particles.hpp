@@ -125,6 +125,11 @@ class ParticleStore {
   // Removes the owned bodies at `indices` (any order, no repeats), keeping the order of the
   // others, and rebuilds the owned spheres. Ghosts must be cleared first.
   PetscErrorCode remove_bodies(std::span<const PetscInt> indices);
+  // Permutes the owned bodies so that old body order[k] becomes body k (order: a permutation
+  // of [0, owned_bodies())) and rebuilds the owned spheres in the new order; ids, and with
+  // them the contact history keys, are unchanged. Ghosts must be cleared first. Used to keep
+  // bodies that are close in space close in memory.
+  PetscErrorCode reorder_bodies(std::span<const PetscInt> order);
   // Recomputes world positions of owned spheres from body position and orientation.
   void update_owned_spheres();
 

@@ -14,6 +14,9 @@
 //                        contact (Hertz time, or half the damped period of a linear spring)
 //   -dem_dt_rayleigh_fraction safe step as a fraction of the Rayleigh time (Hertzian models)
 //   -dem_dt_reference_speed   lowest impact speed used for the Hertz time (m/s)
+//   -dem_sort_interval   neighbour-list builds between re-orderings of the owned bodies in
+//                        memory by grid cell (0: never). Body indices change then (ids do
+//                        not; layout_version() changes): hold bodies by id across steps.
 // Time-step limits: Rayleigh time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the
 // smallest sphere; Hertz time t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) (centrifuge paper eq. 22).
 // A step above the safe limit is refused with the limit and these options in the message.
@@ -89,6 +92,10 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
+  // The step limit of this rank's bodies, reduced over the communicator when `collective`.
+  PetscErrorCode compute_limit(bool collective, StepLimitInfo *info);
+  // Orders the owned bodies by cell (ghosts are cleared: call only when the list is stale).
+  PetscErrorCode sort_bodies();
   PetscReal skin() const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;
@@ -112,6 +119,9 @@ class DemSystem {
   PetscReal rayleigh_fraction_ = 1.0;
   PetscReal reference_speed_ = 1.0;
   bool forces_ready_ = false;
+  PetscInt sort_interval_ = 10, next_sort_build_ = 0;
+  CellGrid sort_grid_;
+  std::vector<PetscInt> sort_members_;
   // Cache of the step limit's per-material smallest radius and mass (this rank's), and the
   // store layout it was computed for.
   std::vector<PetscReal> limit_radius_, limit_mass_;
