@@ -15,8 +15,9 @@
 //   -dem_dt_rayleigh_fraction safe step as a fraction of the Rayleigh time (Hertzian models)
 //   -dem_dt_reference_speed   lowest impact speed used for the Hertz time (m/s)
 //   -dem_sort_interval   neighbour-list builds between re-orderings of the owned bodies in
-//                        memory by grid cell (0: never). Body indices change then (ids do
-//                        not; layout_version() changes): hold bodies by id across steps.
+//                        memory by grid cell (0: never; default 1, at every build, which a
+//                        restart reproduces exactly). Body indices change then (ids do not;
+//                        layout_version() changes): hold bodies by id across steps.
 // Time-step limits: Rayleigh time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the
 // smallest sphere; Hertz time t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) (centrifuge paper eq. 22).
 // A step above the safe limit is refused with the limit and these options in the message.
@@ -74,14 +75,36 @@ class DemSystem {
   // the tangential and rolling springs (0: evaluate without advancing them).
   PetscErrorCode compute_forces(PetscReal dt);
 
-  // Parallel runs: `after_drift` runs once bodies have moved, before contacts are evaluated
-  // (halo update, migration); `after_forces` after every contact pass (reverse sum of ghost
-  // forces). Both unset on one rank.
+  // Parallel runs: `after_drift(rebuild)` runs once bodies have moved, before contacts are
+  // evaluated: with rebuild true it migrates bodies and builds a new halo (the neighbour list
+  // then rebuilds because the layout changed), else it refreshes the ghosts; `after_forces`
+  // runs after every contact pass (reverse sum of ghost forces). Both unset: one rank, no
+  // periodic images.
+  // The rebuild decision is global and costs no message of its own: before the drift every
+  // rank bounds how far its spheres will have moved (NeighborList::margin - drift_bound), and
+  // the minimum over ranks travels in the reduction of the step limit that step() does
+  // anyway; rebuild is true on every rank when some sphere could pass skin/2 or some rank's
+  // layout changed. Should a rank find its list stale after a refresh, the bound was wrong and
+  // the run stops (a bug, never a missed contact).
+  using DriftHook = std::function<PetscErrorCode(bool rebuild)>;
   using Hook = std::function<PetscErrorCode()>;
-  void set_exchange(Hook after_drift, Hook after_forces) {
+  void set_exchange(DriftHook after_drift, Hook after_forces) {
     after_drift_ = std::move(after_drift);
     after_forces_ = std::move(after_forces);
   }
+  // The Verlet skin: -dem_skin_fraction times the smallest sphere radius of ALL ranks (known
+  // after stable_step(); 0 before any sphere exists), so every rank builds with one skin.
+  PetscReal skin() const { return skin_fraction_ * (min_radius_ == PETSC_MAX_REAL ? 0.0 : min_radius_); }
+  // A restarted run whose body rows hold the forces of the last evaluation (checkpoints
+  // carry them): the next step kicks with them instead of re-evaluating at dt = 0, so the
+  // continued run is bit-identical to the uninterrupted one.
+  void forces_restored() { forces_ready_ = true; }
+  // Coupled runs: `kick(h)` replaces v += h (F/m + g) of the owned bodies in both half-kicks
+  // (h = dt/2, bodies' force holding the contact force of the last evaluation). It must apply
+  // gravity itself (this system's gravity is then not applied) and leave frozen bodies alone.
+  // The angular momentum is still kicked here. Unset: plain velocity Verlet.
+  using Kick = std::function<PetscErrorCode(PetscReal h)>;
+  void set_velocity_kick(Kick kick) { velocity_kick_ = std::move(kick); }
   // The contact history, for migration and checkpoints.
   parallel::BodyAttachment &contact_history() { return history_; }
 
@@ -92,11 +115,14 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
-  // The step limit of this rank's bodies, reduced over the communicator when `collective`.
-  PetscErrorCode compute_limit(bool collective, StepLimitInfo *info);
-  // Orders the owned bodies by cell (ghosts are cleared: call only when the list is stale).
+  // Orders the owned bodies by cell (ghosts are cleared: call only when every list rebuilds).
   PetscErrorCode sort_bodies();
-  PetscReal skin() const;
+  // The step limit for this rank's largest body speed `vmax`, reduced over ranks together
+  // with `room` (how far the coming drift may still go before a neighbour list is stale):
+  // *rebuild is true on every rank when the smallest room is negative.
+  PetscErrorCode step_limit(PetscReal vmax, PetscReal room, StepLimitInfo *info, bool *rebuild);
+  PetscReal max_speed() const;       // of owned bodies
+  PetscReal max_wall_speed() const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   ParticleStore particles_;
@@ -107,7 +133,10 @@ class DemSystem {
   std::unique_ptr<CohesionModel> cohesion_;
   NeighborList neighbors_;
   ContactHistoryAttachment history_{neighbors_};
-  Hook after_drift_, after_forces_;
+  DriftHook after_drift_;
+  Hook after_forces_;
+  Kick velocity_kick_;
+  PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)
@@ -119,7 +148,7 @@ class DemSystem {
   PetscReal rayleigh_fraction_ = 1.0;
   PetscReal reference_speed_ = 1.0;
   bool forces_ready_ = false;
-  PetscInt sort_interval_ = 10, next_sort_build_ = 0;
+  PetscInt sort_interval_ = 1, next_sort_build_ = 0;
   CellGrid sort_grid_;
   std::vector<PetscInt> sort_members_;
   // Cache of the step limit's per-material smallest radius and mass (this rank's), and the
@@ -127,10 +156,6 @@ class DemSystem {
   std::vector<PetscReal> limit_radius_, limit_mass_;
   std::uint64_t limit_layout_ = ~std::uint64_t(0);
   std::vector<PetscReal> limit_reduce_;
-  // The last limit computed, for the step count and store layout it was computed at.
-  StepLimitInfo limit_;
-  PetscInt steps_ = 0, limit_steps_ = -1;
-  std::uint64_t limit_checked_layout_ = ~std::uint64_t(0);
   PetscLogEvent contact_event_ = -1, integrate_event_ = -1;
 };
 
