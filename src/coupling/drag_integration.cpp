@@ -73,10 +73,11 @@ PetscErrorCode check_drag_step(MPI_Comm comm, DragIntegration scheme, PetscReal 
   if (scheme != DragIntegration::explicit_euler) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCallMPI(MPI_Allreduce(&local_min_response_time, &tau, 1, MPIU_REAL, MPI_MIN, comm));
   PetscCheck(dt <= 2 * tau, comm, PETSC_ERR_USER_INPUT,
-             "The DEM step %g s exceeds twice the shortest particle response time %g s, where "
-             "explicit drag integration (-coupling_drag_integration explicit) diverges; use "
+             "The drag integration step %g s (in a coupled run a velocity-Verlet half-kick) "
+             "exceeds twice the shortest particle response time %g s, where explicit drag "
+             "integration (-coupling_drag_integration explicit) diverges; use "
              "-coupling_drag_integration exponential or implicit, or a DEM step below %g s",
-             (double)dt, (double)tau, (double)(2 * tau));
+             (double)dt, (double)tau, (double)(4 * tau));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -39,6 +39,7 @@ PetscErrorCode MomentumExchange::destroy() {
   PetscCall(VecDestroy(&vector_local_));
   PetscCall(VecDestroy(&gradient_));
   PetscCall(VecDestroy(&gradient_local_));
+  PetscCall(VecDestroy(&reaction_local_));
   PetscCall(DMDestroy(&vector_dm_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -73,6 +74,8 @@ PetscErrorCode MomentumExchange::setup(const CellLayout &layout) {
   PetscCall(DMCreateLocalVector(vector_dm_, &vector_local_));
   PetscCall(DMCreateGlobalVector(vector_dm_, &gradient_));
   PetscCall(VecDuplicate(vector_local_, &gradient_local_));
+  PetscCall(VecDuplicate(vector_local_, &reaction_local_));
+  PetscCall(VecZeroEntries(reaction_local_));
   PetscCall(smoother_.setup(layout));
   PetscCall(log::event("CplSample", &sample_event_));
   PetscCall(log::event("CplDrag", &kick_event_));
@@ -179,8 +182,24 @@ PetscErrorCode MomentumExchange::kick(const SphereView &spheres, PetscReal h, co
       drag_force_[p] = beta_[p] * (u_f_[p] - velocities[p]);
     }
     impulse_[p] += h * drag_force_[p];
+    step_impulse_ += h * drag_force_[p];
   }
   PetscCall(PetscLogEventEnd(kick_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MomentumExchange::deposit_impulses(const SphereView &spheres) {
+  PetscFunctionBeginUser;
+  const std::size_t n = spheres.size();
+  PetscCheck(impulse_.size() == n, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "MomentumExchange: %zu spheres given for %zu accumulated impulses", n,
+             impulse_.size());
+  const PetscReal per_volume = 1.0 / layout_.cell_volume();
+  scratch_.resize(3 * n);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int c = 0; c < 3; ++c) scratch_[3 * p + c] = -impulse_[p][c] * per_volume;
+  PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, scratch_, 3, reaction_local_));
+  std::fill(impulse_.begin(), impulse_.end(), Vec3::Zero());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -188,17 +207,17 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
                                                  Vec source, Vec coefficient) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(exchange_event_, 0, 0, 0, 0));
+  PetscCall(deposit_impulses(spheres));
   const std::size_t n = spheres.size();
   resize(n);
   const PetscReal per_volume = 1.0 / layout_.cell_volume();
-  std::vector<PetscReal> &reaction = scratch_;
-  for (std::size_t p = 0; p < n; ++p)
-    for (int c = 0; c < 3; ++c) reaction[3 * p + c] = -impulse_[p][c] * per_volume / dt_fluid;
-  PetscCall(VecZeroEntries(vector_local_));
-  PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, reaction, 3, vector_local_));
   PetscCall(VecZeroEntries(source));
-  PetscCall(DMLocalToGlobal(vector_dm_, vector_local_, ADD_VALUES, source));
+  PetscCall(DMLocalToGlobal(vector_dm_, reaction_local_, ADD_VALUES, source));
+  PetscCall(VecZeroEntries(reaction_local_));
+  PetscCall(VecScale(source, 1.0 / dt_fluid));
   PetscCall(smoother_.smooth_components(source, 3));
+  last_step_impulse_ = step_impulse_;
+  step_impulse_ = Vec3::Zero();
 
   for (std::size_t p = 0; p < n; ++p) k_p_[p] = beta_[p] * per_volume;
   PetscCall(VecZeroEntries(scalar_local_));
@@ -206,7 +225,6 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
   PetscCall(VecZeroEntries(coefficient));
   PetscCall(DMLocalToGlobal(layout_.dm, scalar_local_, ADD_VALUES, coefficient));
   PetscCall(smoother_.smooth(coefficient));
-  std::fill(impulse_.begin(), impulse_.end(), Vec3::Zero());
   PetscCall(PetscLogEventEnd(exchange_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -1,10 +1,42 @@
-# Coupling verification (label verification), until the coupled scenes exist: a sphere settling
-# through the whole exchange path at the Schiller-Naumann terminal velocity, and the fluid
-# fraction and momentum source identical at 1, 2 and 4 ranks.
+# Coupling verification (label verification).
+# Unit level: a sphere settling through the whole exchange path at the Schiller-Naumann terminal
+# velocity, and the fluid fraction and momentum source identical at 1, 2 and 4 ranks.
 talus_add_mpi_test(NAME verification.coupling_settling
-                   COMMAND $<TARGET_FILE:talus_unit_tests> --gtest_filter=CouplingExchange.*
+                   COMMAND $<TARGET_FILE:talus_unit_tests> --gtest_filter=CouplingExchange.*:CouplingDemKick.*
                    NP 1 LABELS verification)
 talus_add_mpi_test(NAME verification.coupling_rank_invariance
                    COMMAND $<TARGET_FILE:talus_mpi_tests>
                            --gtest_filter=CouplingRankInvariance.*:CouplingParallelExchange.*
                    NP 1 2 4 LABELS verification mpi)
+
+# Through the coupled scenes (tests/verification/coupling_check.cpp holds the references).
+set(_cpl ${CMAKE_SOURCE_DIR}/cases/verification)
+# One sphere settling, two-way coupled: Schiller-Naumann terminal velocity within 2 % in the
+# Stokes regime (Re 0.17) and at Re 37, the second also on 2 ranks; momentum balance to
+# round-off.
+talus_add_case(NAME settling_stokes ARGS -options_file ${_cpl}/settling/settling_stokes.opts
+               LABELS verification CHECK CouplingCheck.Settling*:CouplingCheck.MomentumBalance*)
+foreach(np 1 2)
+  talus_add_case(NAME settling_re36.np${np} NP ${np}
+                 ARGS -options_file ${_cpl}/settling/settling_re36.opts
+                 LABELS verification CHECK CouplingCheck.Settling*:CouplingCheck.MomentumBalance*)
+endforeach()
+# Stiff drag: a DEM step of 5 particle response times. Explicit drag integration is refused
+# before it diverges (it amplifies the velocity error by |1 - h/tau| > 1 per kick); the
+# exponential and implicit integrations are stable and reach the terminal velocity.
+set(_stiff -options_file ${_cpl}/settling/settling_stokes.opts -dt_max 2.5e-3 -coupled_dem_dt 2.5e-3
+           -dem_dt_rayleigh_fraction 1000 -dem_dt_contact_fraction 1000)
+talus_add_failure_test(NAME coupling_explicit_drag_stiff
+                       ARGS ${_stiff} -coupling_drag_integration explicit
+                       MESSAGE "exceeds twice the shortest particle response time .* where explicit drag integration \\(-coupling_drag_integration explicit\\) diverges")
+foreach(scheme exponential implicit)
+  talus_add_case(NAME settling_stiff_${scheme} ARGS ${_stiff} -coupling_drag_integration ${scheme}
+                 LABELS verification CHECK CouplingCheck.Settling*:CouplingCheck.MomentumBalance*)
+endforeach()
+# Fixed bed: pressure gradient against Ergun within 5 % over a decade and a half of superficial
+# velocity (Re_p 1 to 30).
+foreach(U 1e-3 3e-3 1e-2 3e-2)
+  talus_add_case(NAME packed_bed_U${U} ARGS -options_file ${_cpl}/packed-bed/packed_bed.opts
+                 -bc_zmin_velocity 0,0,${U}
+                 LABELS verification CHECK CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
+endforeach()

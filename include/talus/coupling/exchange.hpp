@@ -23,6 +23,8 @@
 //     volume, interstitial u_f): stable however stiff K is, and equal to S, the particles'
 //     exact reaction, at u_f^{n+1} = u_f^n, so the exchange balances at steady state and to
 //     O(dt_f) otherwise; the fully explicit S alone balances to round-off (tested).
+//     When DEM migration reorders the spheres within a fluid step, deposit_impulses first
+//     puts the impulses so far into the source at the spheres' places (nothing is lost).
 // A drag law used out of range (particles larger than the averaging length, solid fraction
 // above random close packing) is warned about once, naming the smoothing length or cell size
 // that would be in range (regime.hpp); an explicit drag step above 2 tau is refused.
@@ -103,6 +105,11 @@ class MomentumExchange {
   // Step 4: source (global, vector_dm) and coefficient (global, layout.dm); resets the impulses.
   PetscErrorCode exchange_fields(const SphereView &spheres, PetscReal dt_fluid, Vec source,
                                  Vec coefficient);
+  // Before the spheres are reordered or change rank within a fluid step (DEM migration):
+  // deposits the reaction to the impulses accumulated so far at the spheres' present places
+  // and zeroes them, so exchange_fields still returns the whole step's reaction. Call
+  // sample_fluid again once the store is rebuilt (the per-sphere state is by local index).
+  PetscErrorCode deposit_impulses(const SphereView &spheres);
 
   // Per sphere, from the last sample_fluid / kicks.
   std::span<const PetscReal> beta() const { return beta_; }
@@ -110,6 +117,9 @@ class MomentumExchange {
   std::span<const Vec3> fluid_velocity_at_spheres() const { return u_f_; }
   std::span<const Vec3> pressure_force() const { return f_pres_; }
   std::span<const Vec3> drag_impulse() const { return impulse_; }
+  // Sum of the drag impulses this rank's spheres received over the last completed fluid step
+  // (the momentum the fluid must lose; for balance checks).
+  const Vec3 &last_step_impulse() const { return last_step_impulse_; }
 
  private:
   PetscErrorCode destroy();
@@ -129,6 +139,8 @@ class MomentumExchange {
   DM vector_dm_ = nullptr;
   Vec eps_local_ = nullptr, scalar_local_ = nullptr, vector_local_ = nullptr;
   Vec gradient_ = nullptr, gradient_local_ = nullptr;
+  Vec reaction_local_ = nullptr;  // -sum J w / V_cell deposited so far this fluid step
+  Vec3 step_impulse_ = Vec3::Zero(), last_step_impulse_ = Vec3::Zero();
 
   // Per-sphere work arrays (reused: no allocation once the count is stable).
   std::vector<PetscReal> beta_, eps_p_, reynolds_, diameter_, rho_, mu_, m_eff_, k_p_, scratch_;

@@ -1,0 +1,147 @@
+// The unresolved CFD-DEM scenes: a fluid in a box (FluidBox: Grid + Fluid, volume-averaged)
+// with spheres smaller than its cells (DemSystem, run in parallel by DemExchange on the fluid
+// grid's decomposition), coupled through MomentumExchange (include/talus/coupling/exchange.hpp,
+// Couette paper ../shared/papers/004, eqs. 1-5). CoupledBox does everything such a scene
+// shares; a case derives from it.
+//
+// One fluid step t -> t + dt_f:
+//   1. DEM bookkeeping with ghosts cleared: removal (outlets, bodies leaving the box are an
+//      error), insertion (batches, feed, freezing: -dem_insert_*, -dem_feed_*), body count
+//      check, halo rebuild (migration);
+//   2. sample_fluid: fluid fraction, velocity, pressure gradient and drag coefficient at every
+//      sphere, held for the step;
+//   3. n = ceil(dt_f / dt_dem) DEM sub-steps of dt_f / n (dt_dem: -coupled_dem_dt, or the DEM
+//      contact-time limit), each velocity Verlet with the coupling's kick in place of the
+//      translational half-kicks (DemSystem::set_velocity_kick): gravity, contacts, pressure
+//      gradient and drag integrated together, stable for any particle response time with
+//      -coupling_drag_integration exponential|implicit. When migration reorders the spheres
+//      during the sub-steps, the drag impulses so far are deposited first and the fluid is
+//      sampled again (no impulse is lost: the exchange balances to round-off on any ranks);
+//   4. fluid fraction from the new positions -> Fluid::set_fluid_fraction (eps^{n+1} of VANS
+//      continuity); exchange_fields -> Fluid::set_momentum_exchange (S + K (u^n - u^{n+1}));
+//   5. Fluid::step(dt_f).
+// Time step: the fluid's limits (advective CFL, viscous) and a particle CFL: no sphere moves
+// more than -coupled_particle_cfl cells in one fluid step.
+// Gravity: the fluid's (-gravity, -channel_slope) is the DEM's too; a different -dem_gravity
+// is an error.
+// DEM walls: a plane wall on every non-periodic side of the fluid box, moving with the fluid
+// wall's tangential velocity (the lid), of -coupled_wall_material (turn off with
+// -coupled_box_walls false); -dem_walls adds more.
+//
+// Options: -coupled_material NAME (bodies; default the first material), -coupled_wall_material
+// NAME (default the last material), -coupled_box_walls (true), -coupled_dem_dt (0: the DEM
+// limit), -coupled_particle_cfl (0.5), and those of the grid, fluid, DEM, insertion, removal
+// and coupling parts.
+// Time-series columns: the FluidBox columns, then bodies, particle_ke (J), phi_max (largest
+// cell solid fraction), substeps, drag_x/y/z (drag force on all particles, step mean, N),
+// balance (|fluid momentum gained + particle drag impulse| / |impulse|: round-off), then the
+// case's columns. Progress: CFL, Poisson iterations, bodies, sub-steps. Snapshots:
+// fields.xmf (FluidBox), coupling.xmf (fluid_fraction, momentum_source, drag_coefficient),
+// spheres.xmf and bodies.xmf. Checkpoints: not yet (the fluid part writes none). Log stages
+// Fluid, DEM, Coupling around the parts of a step.
+//
+// How a scene derives from it (src/scene/<name>.cpp, one line in scene_list.def):
+//   class MyBed final : public CoupledBox {
+//     PetscErrorCode setup_case() override;     // read -mybed_* options; add or remove DEM
+//         // walls (dem_.walls()); place bodies (insertion_.insert(&dem_.particles(), region,
+//         // count, velocity, &placed): every rank calls it, each keeps what it owns) or set
+//         // fluid initial fields (fluid_.set_velocity). Runs before the first halo build and
+//         // fluid-fraction update; ghosts are absent.
+//     PetscErrorCode after_step(PetscReal t) override;   // statistics at time t (after the
+//         // fluid step; ghosts present: loop over dem_.particles().owned_bodies())
+//     std::vector<std::string> case_columns() const override;     // extra time-series
+//     PetscErrorCode case_values(std::vector<PetscReal> *values) override;  // columns
+//     PetscErrorCode finish_case(PetscReal t) override;  // profiles, CSV, RESULT line
+//   };
+// Every hook has a do-nothing default. Cases: settling (src/scene/settling.cpp), packed_bed,
+// fluidised_bed.
+// Covered by tests/cases/coupling.cmake (the verification cases).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "talus/coupling/exchange.hpp"
+#include "talus/dem/insertion.hpp"
+#include "talus/dem/output.hpp"
+#include "talus/dem/removal.hpp"
+#include "talus/dem/system.hpp"
+#include "talus/parallel/decomposition.hpp"
+#include "talus/parallel/dem_exchange.hpp"
+#include "talus/scene/fluid_box.hpp"
+
+namespace talus::scene {
+
+class CoupledBox : public FluidBox {
+ public:
+  ~CoupledBox() override;
+  PetscErrorCode stable_step(StepLimit *limit) override;
+  PetscErrorCode step(PetscReal t, PetscReal dt) override;
+  std::vector<std::string> series_columns() const final;
+  PetscErrorCode series_values(std::vector<PetscReal> *values) final;
+  PetscErrorCode progress(std::string *line) override;
+  PetscErrorCode write_snapshot(PetscInt index, PetscReal t) override;
+  PetscErrorCode finish(PetscReal t) override;
+
+ protected:
+  // The case's hooks (see above).
+  virtual PetscErrorCode setup_case() { return PETSC_SUCCESS; }
+  virtual PetscErrorCode after_step(PetscReal t) { return PETSC_SUCCESS; }
+  virtual std::vector<std::string> case_columns() const { return {}; }
+  virtual PetscErrorCode case_values(std::vector<PetscReal> *values) {
+    values->clear();
+    return PETSC_SUCCESS;
+  }
+
+  // Helpers for cases.
+  PetscMPIInt rank() const { return decomposition_.rank(); }
+  // Places one body given by the case (every rank calls it with the same body; its owner
+  // keeps it); with b.density 0 (unset) of -coupled_material and its density; the id is assigned
+  // here (unique, apart from the insertion's). Ghosts must be absent (setup_case).
+  PetscErrorCode place_body(dem::NewBody b);
+  // Bodies in the run, all ranks: inserted + placed - removed.
+  PetscInt body_count() const { return insertion_.inserted() + placed_ - removal_.removed(); }
+  // The owned spheres as the exchange sees them (single-sphere bodies).
+  PetscErrorCode sphere_view(coupling::SphereView *view) const;
+  PetscReal fluid_density() const { return rho_f_; }
+  PetscReal fluid_viscosity() const { return mu_f_; }
+  // Mean pressure of the cells of layer k along `axis` (collective).
+  PetscErrorCode layer_mean_pressure(int axis, PetscInt k, PetscReal *p) const;
+
+  dem::DemSystem dem_;
+  dem::Insertion insertion_;
+  dem::Removal removal_;
+  parallel::Decomposition decomposition_;
+  parallel::DemExchange dem_exchange_;
+  coupling::CellLayout layout_;
+  coupling::MomentumExchange coupling_;
+  Vec fluid_fraction_ = nullptr;  // global, cell DMDA
+  Vec source_ = nullptr;          // global, fluid_.vector_dm()
+  Vec coefficient_ = nullptr;     // global, cell DMDA
+
+ private:
+  // FluidBox's initial-state hook: builds the DEM side and the coupling, then setup_case().
+  PetscErrorCode initial_state() final;
+  PetscErrorCode read_options();
+  PetscErrorCode add_box_walls(int wall_material);
+  PetscErrorCode connect_dem();
+  PetscErrorCode sample(const coupling::SphereView &view);
+  PetscErrorCode update_fluid_fraction();
+  PetscErrorCode max_particle_speed(PetscReal *speed) const;
+
+  Vec velocity_local_ = nullptr, pressure_local_ = nullptr;  // ghosted copies for sampling
+  io::FieldWriter coupling_writer_;
+  dem::ParticleOutput particle_writer_;
+  std::string material_, wall_material_;
+  bool box_walls_ = true;
+  PetscReal dem_dt_ = 0.0, particle_cfl_ = 0.5;
+  PetscReal rho_f_ = 0.0, mu_f_ = 0.0;
+  PetscInt placed_ = 0;
+  int body_material_ = 0;
+  PetscInt eps_bodies_ = -1;  // body count of the last fluid-fraction update
+  PetscInt substeps_ = 0, steps_ = 0;
+  PetscReal phi_max_ = 0.0, balance_ = 0.0;
+  dem::Vec3 drag_ = dem::Vec3::Zero();
+  PetscLogStage fluid_stage_ = 0, dem_stage_ = 0, coupling_stage_ = 0;
+};
+
+}  // namespace talus::scene

@@ -1,0 +1,388 @@
+// The shared part of the unresolved CFD-DEM scenes (see include/talus/scene/coupled_box.hpp).
+#include "talus/scene/coupled_box.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "talus/core/log.hpp"
+#include "talus/core/options.hpp"
+
+namespace talus::scene {
+
+namespace {
+dem::Vec3 to_eigen(const grid::Vec3 &v) { return dem::Vec3(v[0], v[1], v[2]); }
+}  // namespace
+
+CoupledBox::~CoupledBox() {
+  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_})
+    VecDestroy(v);
+}
+
+PetscErrorCode CoupledBox::read_options() {
+  const auto names = dem_.materials().names();
+  PetscFunctionBeginUser;
+  material_ = names.front();
+  wall_material_ = names.back();
+  PetscBool walls = box_walls_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscOptionsBegin(ctx_.comm, "", "Coupled CFD-DEM box", "");
+  PetscCall(opt::choice(PetscOptionsObject, "-coupled_material", "Material of the bodies", names,
+                        material_, &material_));
+  PetscCall(opt::choice(PetscOptionsObject, "-coupled_wall_material",
+                        "Material of the DEM walls on the box sides", names, wall_material_,
+                        &wall_material_));
+  PetscCall(opt::boolean(PetscOptionsObject, "-coupled_box_walls",
+                         "A DEM plane wall on every non-periodic side of the fluid box", walls,
+                         &walls));
+  PetscCall(opt::real(PetscOptionsObject, "-coupled_dem_dt",
+                      "DEM sub-step (s); 0 = the DEM contact-time limit", dem_dt_, &dem_dt_,
+                      opt::NonNegative));
+  PetscCall(opt::real(PetscOptionsObject, "-coupled_particle_cfl",
+                      "Largest distance a sphere moves in one fluid step, in cells",
+                      particle_cfl_, &particle_cfl_, opt::Positive));
+  PetscOptionsEnd();
+  box_walls_ = walls == PETSC_TRUE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::add_box_walls(int wall_material) {
+  PetscFunctionBeginUser;
+  const dem::Vec3 lo = to_eigen(grid_.origin()), hi = lo + to_eigen(grid_.length());
+  for (int side = 0; side < grid::n_sides; ++side) {
+    const int axis = side / 2;
+    if (grid_.periodic(axis)) continue;
+    const bool high = side % 2 == 1;
+    dem::Vec3 point = lo;
+    point[axis] = high ? hi[axis] : lo[axis];
+    const dem::Vec3 normal = (high ? -1.0 : 1.0) * dem::Vec3::Unit(axis);
+    // A moving fluid wall (the lid) moves the DEM wall along with it: tangential part only.
+    dem::Vec3 velocity = dem::Vec3::Zero();
+    if (grid_.boundary(side).type == grid::BoundaryType::wall) {
+      velocity = to_eigen(grid_.boundary(side).velocity);
+      velocity[axis] = 0.0;
+    }
+    dem_.walls().push_back(
+        dem::make_plane_wall(grid::side_name(side), wall_material, point, normal, velocity));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::initial_state() {
+  MPI_Comm comm = ctx_.comm;
+  PetscFunctionBeginUser;
+  PetscCall(log::stage("Fluid", &fluid_stage_));
+  PetscCall(log::stage("DEM", &dem_stage_));
+  PetscCall(log::stage("Coupling", &coupling_stage_));
+  PetscCheck(!fluid_.variable_density(), comm, PETSC_ERR_USER_INPUT,
+             "The coupled scenes take one fluid of uniform density (-fluid_rho); the density "
+             "varies in space here");
+  PetscCall(VecMax(fluid_.density(), nullptr, &rho_f_));
+  PetscCall(VecMax(fluid_.viscosity(), nullptr, &mu_f_));
+
+  // DEM: the fluid's gravity, its box as walls and decomposition.
+  PetscCall(dem_.setup_from_options(comm));
+  PetscCall(read_options());
+  const dem::Vec3 g = to_eigen(fluid_.gravity());
+  PetscBool dem_gravity_set;
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-dem_gravity", &dem_gravity_set));
+  PetscCheck(!dem_gravity_set || (dem_.gravity() - g).norm() <= 1e-12 * (1 + g.norm()), comm,
+             PETSC_ERR_USER_INPUT,
+             "-dem_gravity %g,%g,%g differs from the fluid's gravity %g,%g,%g (-gravity, "
+             "-channel_slope): in a coupled scene both phases feel the same gravity; remove "
+             "-dem_gravity",
+             (double)dem_.gravity().x(), (double)dem_.gravity().y(), (double)dem_.gravity().z(),
+             (double)g.x(), (double)g.y(), (double)g.z());
+  dem_.set_gravity(g);
+  const int body_material = body_material_ = dem_.materials().index(material_);
+  if (box_walls_) PetscCall(add_box_walls(dem_.materials().index(wall_material_)));
+  const dem::Vec3 origin = to_eigen(grid_.origin()), length = to_eigen(grid_.length());
+  PetscCall(decomposition_.setup_from_dmda(grid_.cell_dm(), origin, length));
+  auto &particles = dem_.particles();
+  PetscCall(insertion_.setup(comm, &particles, body_material,
+                             dem_.materials().material(body_material).density));
+  insertion_.set_owner(
+      [this](const dem::Vec3 &x) { return decomposition_.owner(x) == decomposition_.rank(); });
+  // Along periodic axes bodies may stand beyond the box between migrations (which wrap them).
+  dem::Box domain{origin, origin + length};
+  for (int d = 0; d < 3; ++d)
+    if (grid_.periodic(d)) domain.lo[d] = -PETSC_MAX_REAL, domain.hi[d] = PETSC_MAX_REAL;
+  PetscCall(removal_.setup(comm, insertion_.sizes(), domain, ctx_.output_dir));
+
+  // Coupling on the fluid's cells.
+  PetscCall(coupling::CellLayout::create(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
+                                         &layout_));
+  PetscCall(coupling_.set_from_options(comm));
+  PetscCall(coupling_.setup(layout_));
+  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &fluid_fraction_));
+  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &coefficient_));
+  PetscCall(DMCreateLocalVector(grid_.cell_dm(), &pressure_local_));
+  PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &source_));
+  PetscCall(DMCreateLocalVector(coupling_.vector_dm(), &velocity_local_));
+  PetscCall(PetscObjectSetName((PetscObject)fluid_fraction_, "fluid_fraction"));
+
+  PetscCall(setup_case());
+
+  // Halo: the skin bounds every rank's neighbour-list skin (a fraction of its smallest radius).
+  PetscReal r_max = insertion_.max_bounding_radius();
+  for (PetscReal r : particles.spheres().radius) r_max = std::max(r_max, r);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &r_max, 1, MPIU_REAL, MPI_MAX, comm));
+  PetscCall(dem_exchange_.setup(decomposition_, dem_.skin_fraction() * r_max));
+  PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), 0));
+  PetscCall(connect_dem());
+  PetscCall(update_fluid_fraction());
+
+  PetscCall(coupling_writer_.setup(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
+                                   ctx_.output_dir, "coupling"));
+  PetscCall(particle_writer_.setup(comm, ctx_.output_dir));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::place_body(dem::NewBody b) {
+  PetscFunctionBeginUser;
+  // Ids above 2^40, so they never meet the insertion's (counted from 0).
+  b.id = (std::int64_t(1) << 40) + placed_++;
+  if (b.density == 0) {
+    b.material = body_material_;
+    b.density = dem_.materials().material(body_material_).density;
+  }
+  if (decomposition_.owner(b.position) == decomposition_.rank())
+    PetscCall(dem_.particles().add_body(b));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::sphere_view(coupling::SphereView *view) const {
+  return coupling::single_sphere_view(dem_.particles(), view);
+}
+
+PetscErrorCode CoupledBox::sample(const coupling::SphereView &view) {
+  auto &b = dem_.particles().bodies();
+  PetscFunctionBeginUser;
+  PetscCall(coupling_.sample_fluid(view, std::span<const dem::Vec3>(b.velocity.data(), view.size()),
+                                   velocity_local_, pressure_local_, rho_f_, mu_f_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::connect_dem() {
+  PetscFunctionBeginUser;
+  // After the drift: as parallel::connect, but a rebuild (migration reorders the spheres)
+  // first deposits the drag impulses so far and then samples the fluid again.
+  auto after_drift = [this]() -> PetscErrorCode {
+    auto &particles = dem_.particles();
+    bool stale = false;
+    coupling::SphereView view;
+    PetscFunctionBeginUser;
+    PetscCall(dem_exchange_.any_rank(dem_.neighbors().stale(particles, dem_.walls()), &stale));
+    if (!stale) {
+      PetscCall(dem_exchange_.refresh(particles));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+    PetscCall(sphere_view(&view));
+    PetscCall(coupling_.deposit_impulses(view));
+    const auto &st = dem_exchange_.stats();
+    PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), st.rebuilds + st.refreshes));
+    PetscCall(sphere_view(&view));
+    PetscCall(sample(view));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  auto after_forces = [this]() -> PetscErrorCode {
+    return dem_exchange_.reverse_sum(dem_.particles());
+  };
+  dem_.set_exchange(after_drift, after_forces);
+  dem_.set_velocity_kick([this](PetscReal h) -> PetscErrorCode {
+    auto &b = dem_.particles().bodies();
+    coupling::SphereView view;
+    PetscFunctionBeginUser;
+    PetscCall(sphere_view(&view));
+    const std::size_t n = view.size();
+    PetscCall(coupling_.kick(view, h, dem_.gravity(), std::span<const dem::Vec3>(b.force.data(), n),
+                             std::span<dem::Vec3>(b.velocity.data(), n)));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  });
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::update_fluid_fraction() {
+  coupling::SphereView view;
+  PetscFunctionBeginUser;
+  PetscCall(sphere_view(&view));
+  PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
+  PetscReal eps_min;
+  PetscCall(VecMin(fluid_fraction_, nullptr, &eps_min));
+  phi_max_ = 1.0 - eps_min;
+  PetscCall(fluid_.set_fluid_fraction(fluid_fraction_));
+  eps_bodies_ = body_count();
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::max_particle_speed(PetscReal *speed) const {
+  const auto &b = dem_.particles().bodies();
+  PetscFunctionBeginUser;
+  PetscReal v2 = 0.0;
+  for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
+    v2 = std::max(v2, b.velocity[i].squaredNorm());
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &v2, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
+  *speed = std::sqrt(v2);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::stable_step(StepLimit *limit) {
+  PetscReal speed;
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::stable_step(limit));
+  PetscCall(max_particle_speed(&speed));
+  const auto &h = grid_.spacing();
+  PetscReal h_min = PETSC_MAX_REAL;
+  for (int d = 0; d < 3; ++d)
+    if (!grid_.flat(d)) h_min = std::min(h_min, h[d]);
+  if (speed > 0 && particle_cfl_ * h_min / speed < limit->dt) {
+    limit->dt = particle_cfl_ * h_min / speed;
+    limit->reason = "particle CFL (-coupled_particle_cfl)";
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
+  auto &particles = dem_.particles();
+  coupling::SphereView view;
+  PetscFunctionBeginUser;
+  // 1. Bodies in and out, with ghosts cleared; then migration and a new halo.
+  PetscCall(PetscLogStagePush(dem_stage_));
+  particles.clear_ghosts();
+  PetscCall(removal_.step(&particles, t));
+  PetscCall(insertion_.step(&particles, t, dt));
+  PetscCall(dem::check_body_count(ctx_.comm, particles, insertion_.inserted() + placed_,
+                                  removal_.removed(), t));
+  PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), steps_));
+  PetscCall(PetscLogStagePop());
+
+  // 2. The fluid at the spheres, held over the step.
+  PetscCall(PetscLogStagePush(coupling_stage_));
+  if (eps_bodies_ != body_count()) {
+    PetscCall(sphere_view(&view));
+    PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
+  }
+  PetscCall(fluid_.cell_velocity(cell_velocity_));
+  PetscCall(DMGlobalToLocal(coupling_.vector_dm(), cell_velocity_, INSERT_VALUES, velocity_local_));
+  PetscCall(DMGlobalToLocal(grid_.cell_dm(), fluid_.pressure(), INSERT_VALUES, pressure_local_));
+  PetscCall(sphere_view(&view));
+  PetscCall(sample(view));
+  PetscCall(PetscLogStagePop());
+
+  // 3. DEM sub-steps with the coupling's kick.
+  PetscCall(PetscLogStagePush(dem_stage_));
+  PetscReal dt_dem = dem_dt_;
+  if (dt_dem == 0) {
+    dem::StepLimitInfo info;
+    PetscCall(dem_.stable_step(&info));
+    dt_dem = info.dt;
+  }
+  substeps_ = static_cast<PetscInt>(std::ceil(dt / dt_dem * (1 - 1e-12)));
+  substeps_ = std::max<PetscInt>(substeps_, 1);
+  for (PetscInt n = 0; n < substeps_; ++n) PetscCall(dem_.step(dt / substeps_));
+  PetscCall(PetscLogStagePop());
+
+  // 4. Fluid fraction at the new positions and the exchange fields.
+  PetscCall(PetscLogStagePush(coupling_stage_));
+  PetscCall(update_fluid_fraction());
+  PetscCall(sphere_view(&view));
+  PetscCall(coupling_.exchange_fields(view, dt, source_, coefficient_));
+  PetscCall(fluid_.set_momentum_exchange(source_, coefficient_));
+  // Balance: the momentum the fluid receives, sum_c S_c V_c dt, against the particles' drag.
+  PetscReal sums[6];
+  for (int c = 0; c < 3; ++c) {
+    PetscScalar s;
+    PetscCall(VecStrideSum(source_, c, &s));
+    sums[c] = PetscRealPart(s) * grid_.cell_volume() * dt;
+    sums[3 + c] = coupling_.last_step_impulse()[c];
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums + 3, 3, MPIU_REAL, MPI_SUM, ctx_.comm));
+  const dem::Vec3 fluid_gain(sums[0], sums[1], sums[2]), impulse(sums[3], sums[4], sums[5]);
+  drag_ = impulse / dt;
+  balance_ = impulse.norm() > 0 ? (fluid_gain + impulse).norm() / impulse.norm() : 0.0;
+  PetscCall(PetscLogStagePop());
+
+  // 5. The fluid step.
+  PetscCall(PetscLogStagePush(fluid_stage_));
+  PetscCall(FluidBox::step(t, dt));
+  PetscCall(PetscLogStagePop());
+  ++steps_;
+  PetscCall(after_step(t + dt));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+std::vector<std::string> CoupledBox::series_columns() const {
+  auto columns = FluidBox::series_columns();
+  for (const char *c : {"bodies", "particle_ke", "phi_max", "substeps", "drag_x", "drag_y",
+                        "drag_z", "balance"})
+    columns.push_back(c);
+  for (const auto &c : case_columns()) columns.push_back(c);
+  return columns;
+}
+
+PetscErrorCode CoupledBox::series_values(std::vector<PetscReal> *values) {
+  std::vector<PetscReal> more;
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::series_values(values));
+  PetscReal ke = dem_.kinetic_energy();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ke, 1, MPIU_REAL, MPI_SUM, ctx_.comm));
+  const PetscReal bodies = static_cast<PetscReal>(body_count());
+  for (PetscReal v : {bodies, ke, phi_max_, static_cast<PetscReal>(substeps_), drag_.x(),
+                      drag_.y(), drag_.z(), balance_})
+    values->push_back(v);
+  PetscCall(case_values(&more));
+  values->insert(values->end(), more.begin(), more.end());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::progress(std::string *line) {
+  char text[160];
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::progress(line));
+  std::snprintf(text, sizeof text, "  bodies %" PetscInt_FMT "  DEM sub-steps %" PetscInt_FMT
+                "  phi_max %.3f",
+                body_count(), substeps_, (double)phi_max_);
+  *line += text;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::write_snapshot(PetscInt index, PetscReal t) {
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::write_snapshot(index, t));
+  const std::vector<io::NamedField> fields{{"fluid_fraction", fluid_fraction_},
+                                           {"momentum_source", source_},
+                                           {"drag_coefficient", coefficient_}};
+  PetscCall(coupling_writer_.write(index, t, fields));
+  PetscCall(particle_writer_.write(index, t, dem_.particles()));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::finish(PetscReal t) {
+  PetscFunctionBeginUser;
+  PetscCall(removal_.finish(t));
+  PetscCall(FluidBox::finish(t));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::layer_mean_pressure(int axis, PetscInt k, PetscReal *p) const {
+  flow::Box owned;
+  flow::View a;
+  PetscFunctionBeginUser;
+  PetscCall(flow::owned_box(grid_.cell_dm(), &owned));
+  PetscReal sum[2] = {0, 0};
+  PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), fluid_.pressure(), &a.a));
+  if (k >= owned.lo[axis] && k < owned.hi[axis]) {
+    flow::Box layer = owned;
+    layer.lo[axis] = k;
+    layer.hi[axis] = k + 1;
+    flow::for_each(layer, [&](const flow::Index &q) {
+      sum[0] += PetscRealPart(a(q));
+      sum[1] += 1;
+    });
+  }
+  PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), fluid_.pressure(), &a.a));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 2, MPIU_REAL, MPI_SUM, ctx_.comm));
+  *p = sum[0] / sum[1];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+}  // namespace talus::scene
