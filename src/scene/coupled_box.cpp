@@ -121,6 +121,9 @@ PetscErrorCode CoupledBox::initial_state() {
   PetscCall(PetscObjectSetName((PetscObject)fluid_fraction_, "fluid_fraction"));
 
   PetscCall(setup_case());
+  // Batches due at t = 0 belong to the initial state: inserted in one fluid step they would
+  // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
+  PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
 
   // Halo: the skin bounds every rank's neighbour-list skin (a fraction of its smallest radius).
   PetscReal r_max = insertion_.max_bounding_radius();
@@ -270,15 +273,20 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
 
   // 3. DEM sub-steps with the coupling's kick.
   PetscCall(PetscLogStagePush(dem_stage_));
-  PetscReal dt_dem = dem_dt_;
-  if (dt_dem == 0) {
-    dem::StepLimitInfo info;
-    PetscCall(dem_.stable_step(&info));
-    dt_dem = info.dt;
+  // Equal sub-steps over what is left of the fluid step, re-planned when the DEM limit (it
+  // falls as the particles speed up) no longer admits them.
+  substeps_ = 0;
+  for (PetscReal left = dt, h = 0; left > 1e-12 * dt; left -= h, ++substeps_) {
+    PetscReal dt_dem = dem_dt_;
+    if (dt_dem == 0) {
+      dem::StepLimitInfo info;
+      PetscCall(dem_.stable_step(&info));
+      dt_dem = info.dt;
+    }
+    if (h == 0 || h > dt_dem) h = left / std::ceil(left / dt_dem * (1 - 1e-12));
+    h = std::min(h, left);
+    PetscCall(dem_.step(h));
   }
-  substeps_ = static_cast<PetscInt>(std::ceil(dt / dt_dem * (1 - 1e-12)));
-  substeps_ = std::max<PetscInt>(substeps_, 1);
-  for (PetscInt n = 0; n < substeps_; ++n) PetscCall(dem_.step(dt / substeps_));
   PetscCall(PetscLogStagePop());
 
   // 4. Fluid fraction at the new positions and the exchange fields.

@@ -40,3 +40,24 @@ foreach(U 1e-3 3e-3 1e-2 3e-2)
                  -bc_zmin_velocity 0,0,${U}
                  LABELS verification CHECK CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
 endforeach()
+# Liquid-fluidised bed: fixed-bed runs at 0.3 and 0.6 u_mf (Wen & Yu) and a fluidised run at 1.5
+# u_mf; the check (on the last run) intersects the fixed-bed pressure drop with the bed weight:
+# u_mf within 15 % of Wen & Yu. About 30 s each.
+foreach(U 2.4e-3 4.8e-3 12e-3)
+  talus_add_case(NAME fluidised_bed_U${U} ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                 -bc_zmin_velocity 0,0,${U} LABELS verification)
+endforeach()
+add_test(NAME check.fluidised_bed
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=CouplingCheck.FluidisedBed*)
+set_tests_properties(check.fluidised_bed PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_U12e-3"
+                     LABELS verification
+                     FIXTURES_REQUIRED "fluidised_bed_U2.4e-3;fluidised_bed_U4.8e-3;fluidised_bed_U12e-3")
+# Momentum balance to round-off on 2 and 4 ranks while the bed is poured: bodies migrate between
+# ranks within fluid steps (the impulses are deposited before each migration).
+foreach(np 2 4)
+  talus_add_case(NAME fluidised_bed_pour.np${np} NP ${np}
+                 ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts -t_final 0.06
+                      -fluidised_bed_average_from 0
+                 LABELS verification CHECK CouplingCheck.MomentumBalance*)
+endforeach()

@@ -10,6 +10,13 @@
 //        dp/L = 150 (1-eps)^2 mu U / (eps^3 d^2) + 1.75 (1-eps) rho_f U^2 / (eps^3 d),
 //    within 5 %, recomputed here from the case's U, eps, d (observed 1e-12 for Re_p 1-30: the
 //    Gidaspow drag of a uniform bed is Ergun's law, and the discrete VANS balance keeps it);
+//  - fluidised_bed (cases/verification/fluidised-bed): runs at 0.3 and 0.6 times the Wen & Yu
+//    minimum fluidisation velocity give the fixed bed's pressure drop a U + b U^2 (Ergun's form);
+//    where it reaches the submerged weight per area W / A is the measured u_mf, within 15 % of
+//    Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7, Ar = rho_f (rho_p - rho_f) g d^3
+//    / mu^2 (observed +11 %: the bed's porosity, 0.38, gives Ergun's u_mf 5 % below Wen & Yu, and
+//    the half-filled cell at the top of an 8-cell bed drags less than a packed half-cell would);
+//    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.95);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
 //    the drag impulse the particles received, to round-off: 1e-11 relative, the rounding of sums
 //    over 10^3-10^4 spheres and cells (observed 3e-16 for one sphere, 2e-12 for 1536).
@@ -17,6 +24,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -69,6 +79,35 @@ TEST(CouplingCheck, PackedBedPressureGradientMatchesErgun) {
   EXPECT_NEAR(measured, ergun, 0.05 * ergun);
   std::printf("U %.3g m/s (Re_p %.3g): dp/dz %.6g Pa/m, Ergun %.6g Pa/m, error %.2e\n", U,
               r.at("reynolds")[0], measured, ergun, measured / ergun - 1);
+}
+
+// The fluidised-bed runs are siblings of this check's case output (tests/cases/coupling.cmake).
+std::map<std::string, std::vector<double>> fluidised_run(const std::string &velocity) {
+  const std::string dir = case_output_dir();
+  return read_csv(dir.substr(0, dir.find_last_of('/')) + "/fluidised_bed_U" + velocity +
+                  "/fluidised_bed.csv");
+}
+
+TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
+  const auto a = fluidised_run("2.4e-3"), b = fluidised_run("4.8e-3"), c = fluidised_run("12e-3");
+  const double d = a.at("diameter")[0], rho_p = a.at("density")[0],
+               rho_f = a.at("fluid_density")[0], mu = a.at("viscosity")[0], g = 9.81;
+  const double ar = rho_f * (rho_p - rho_f) * g * d * d * d / (mu * mu);
+  const double wen_yu = mu * (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) / (rho_f * d);
+  // Fixed-bed branch dp = k1 U + k2 U^2 through the two runs below u_mf.
+  const double u1 = a.at("superficial_velocity")[0], u2 = b.at("superficial_velocity")[0];
+  const double r1 = a.at("pressure_drop")[0] / u1, r2 = b.at("pressure_drop")[0] / u2;
+  const double k2 = (r2 - r1) / (u2 - u1), k1 = r1 - k2 * u1;
+  const double weight = 0.5 * (a.at("weight_per_area")[0] + b.at("weight_per_area")[0]);
+  const double u_mf = k2 > 0 ? (-k1 + std::sqrt(k1 * k1 + 4 * k2 * weight)) / (2 * k2) : weight / k1;
+  EXPECT_LT(a.at("ratio")[0], 0.9);  // both still fixed beds
+  EXPECT_LT(b.at("ratio")[0], 0.9);
+  EXPECT_NEAR(u_mf, wen_yu, 0.15 * wen_yu);
+  EXPECT_NEAR(c.at("ratio")[0], 1.0, 0.10);  // fluidised: the liquid carries the bed
+  std::printf("u_mf measured %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): error %.2e; at U = %.3g m/s "
+              "pressure drop / weight %.3f\n",
+              u_mf, wen_yu, ar, u_mf / wen_yu - 1, c.at("superficial_velocity")[0],
+              c.at("ratio")[0]);
 }
 
 }  // namespace
