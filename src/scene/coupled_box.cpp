@@ -125,12 +125,8 @@ PetscErrorCode CoupledBox::initial_state() {
   // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
   PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
 
-  // Halo: the skin bounds every rank's neighbour-list skin (a fraction of its smallest radius).
-  PetscReal r_max = insertion_.max_bounding_radius();
-  for (PetscReal r : particles.spheres().radius) r_max = std::max(r_max, r);
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &r_max, 1, MPIU_REAL, MPI_MAX, comm));
-  PetscCall(dem_exchange_.setup(decomposition_, dem_.skin_fraction() * r_max));
-  PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), 0));
+  PetscCall(dem_exchange_.setup(decomposition_));
+  PetscCall(parallel::initial_rebuild(dem_, dem_exchange_, 0));
   PetscCall(connect_dem());
   PetscCall(update_fluid_fraction());
 
@@ -169,19 +165,18 @@ PetscErrorCode CoupledBox::connect_dem() {
   PetscFunctionBeginUser;
   // After the drift: as parallel::connect, but a rebuild (migration reorders the spheres)
   // first deposits the drag impulses so far and then samples the fluid again.
-  auto after_drift = [this]() -> PetscErrorCode {
+  auto after_drift = [this](bool rebuild) -> PetscErrorCode {
     auto &particles = dem_.particles();
-    bool stale = false;
     coupling::SphereView view;
     PetscFunctionBeginUser;
-    PetscCall(dem_exchange_.any_rank(dem_.neighbors().stale(particles, dem_.walls()), &stale));
-    if (!stale) {
+    if (!rebuild) {
       PetscCall(dem_exchange_.refresh(particles));
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     PetscCall(sphere_view(&view));
     PetscCall(coupling_.deposit_impulses(view));
     const auto &st = dem_exchange_.stats();
+    dem_exchange_.set_skin(dem_.skin());
     PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), st.rebuilds + st.refreshes));
     PetscCall(sphere_view(&view));
     PetscCall(sample(view));
@@ -255,6 +250,7 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   PetscCall(insertion_.step(&particles, t, dt));
   PetscCall(dem::check_body_count(ctx_.comm, particles, insertion_.inserted() + placed_,
                                   removal_.removed(), t));
+  dem_exchange_.set_skin(dem_.skin());
   PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), steps_));
   PetscCall(PetscLogStagePop());
 

@@ -106,8 +106,6 @@ class DemSystem {
 
   const ContactStats &contact_stats() const { return stats_; }
   const NeighborList &neighbors() const { return neighbors_; }
-  // -dem_skin_fraction: the Verlet skin over the smallest sphere radius (bounds halo skins).
-  PetscReal skin_fraction() const { return skin_fraction_; }
   // Translational + rotational kinetic energy of owned bodies (this rank only).
   PetscReal kinetic_energy() const;
 
