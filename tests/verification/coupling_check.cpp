@@ -11,10 +11,13 @@
 //    within 5 %, recomputed here from the case's U, eps, d (observed 1e-12 for Re_p 1-30: the
 //    Gidaspow drag of a uniform bed is Ergun's law, and the discrete VANS balance keeps it);
 //  - fluidised_bed (cases/verification/fluidised-bed): runs at 0.3 and 0.6 times the Wen & Yu
-//    minimum fluidisation velocity give the fixed bed's pressure drop a U + b U^2 (Ergun's form);
-//    where it reaches the submerged weight per area W / A is the measured u_mf, within 15 % of
+//    minimum fluidisation velocity give the fixed bed's pressure drop, fitted (least squares) by
+//    Ergun's form a (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at
+//    eps = 0.4 (c changes by 3 % over eps 0.38-0.42; a free quadratic through two runs would
+//    amplify the packing noise); where it reaches the submerged weight per area W / A is the
+//    measured u_mf, within 15 % of
 //    Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7, Ar = rho_f (rho_p - rho_f) g d^3
-//    / mu^2 (observed +11 %: the bed's porosity, 0.38, gives Ergun's u_mf 5 % below Wen & Yu, and
+//    / mu^2 (observed +8 to +9 %: the bed's porosity, 0.38, gives Ergun's u_mf 5 % below Wen & Yu, and
 //    the half-filled cell at the top of an 8-cell bed drags less than a packed half-cell would);
 //    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.95);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
@@ -94,12 +97,17 @@ TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
                rho_f = a.at("fluid_density")[0], mu = a.at("viscosity")[0], g = 9.81;
   const double ar = rho_f * (rho_p - rho_f) * g * d * d * d / (mu * mu);
   const double wen_yu = mu * (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) / (rho_f * d);
-  // Fixed-bed branch dp = k1 U + k2 U^2 through the two runs below u_mf.
-  const double u1 = a.at("superficial_velocity")[0], u2 = b.at("superficial_velocity")[0];
-  const double r1 = a.at("pressure_drop")[0] / u1, r2 = b.at("pressure_drop")[0] / u2;
-  const double k2 = (r2 - r1) / (u2 - u1), k1 = r1 - k2 * u1;
+  // Fixed-bed branch dp = k (U + c U^2) through the two runs below u_mf.
+  const double c_ergun = 1.75 * rho_f * d / (150 * (1 - 0.4) * mu);
+  double xy = 0, xx = 0;
+  for (const auto *run : {&a, &b}) {
+    const double u = run->at("superficial_velocity")[0], x = u + c_ergun * u * u;
+    xy += x * run->at("pressure_drop")[0];
+    xx += x * x;
+  }
+  const double k = xy / xx;
   const double weight = 0.5 * (a.at("weight_per_area")[0] + b.at("weight_per_area")[0]);
-  const double u_mf = k2 > 0 ? (-k1 + std::sqrt(k1 * k1 + 4 * k2 * weight)) / (2 * k2) : weight / k1;
+  const double u_mf = (-1 + std::sqrt(1 + 4 * c_ergun * weight / k)) / (2 * c_ergun);
   EXPECT_LT(a.at("ratio")[0], 0.9);  // both still fixed beds
   EXPECT_LT(b.at("ratio")[0], 0.9);
   EXPECT_NEAR(u_mf, wen_yu, 0.15 * wen_yu);
