@@ -125,6 +125,7 @@ PetscErrorCode CoupledBox::initial_state() {
   // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
   PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
 
+  PetscCall(check_single_spheres());
   PetscCall(dem_exchange_.setup(decomposition_));
   PetscCall(parallel::initial_rebuild(dem_, dem_exchange_, 0));
   PetscCall(connect_dem());
@@ -146,6 +147,19 @@ PetscErrorCode CoupledBox::place_body(dem::NewBody b) {
   }
   if (decomposition_.owner(b.position) == decomposition_.rank())
     PetscCall(dem_.particles().add_body(b));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::check_single_spheres() const {
+  const auto &particles = dem_.particles();
+  PetscFunctionBeginUser;
+  PetscInt extra = particles.owned_spheres() - particles.owned_bodies();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &extra, 1, MPIU_INT, MPI_SUM, ctx_.comm));
+  PetscCheck(extra == 0, ctx_.comm, PETSC_ERR_USER_INPUT,
+             "The coupled scenes take single spheres, but some bodies are clumps (%" PetscInt_FMT
+             " spheres more than bodies): give -dem_shapes sphere (clumps need their spheres' "
+             "drag summed per body, which the unresolved coupling does not do yet)",
+             extra);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -257,6 +271,7 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   // 2. The fluid at the spheres, held over the step.
   PetscCall(PetscLogStagePush(coupling_stage_));
   if (eps_bodies_ != body_count()) {
+    PetscCall(check_single_spheres());
     PetscCall(sphere_view(&view));
     PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
   }

@@ -61,3 +61,8 @@ foreach(np 2 4)
                       -fluidised_bed_average_from 0
                  LABELS verification CHECK CouplingCheck.MomentumBalance*)
 endforeach()
+# Clumps are refused at start-up with the option to change (their drag is not summed per body).
+talus_add_failure_test(NAME coupling_clumps_refused
+                       ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                            -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape
+                       MESSAGE "The coupled scenes take single spheres, but some bodies are clumps .* give -dem_shapes sphere")

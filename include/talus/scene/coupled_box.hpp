@@ -125,6 +125,8 @@ class CoupledBox : public FluidBox {
   PetscErrorCode add_box_walls(int wall_material);
   PetscErrorCode connect_dem();
   PetscErrorCode sample(const coupling::SphereView &view);
+  // Collective: clumps are refused at start-up and after insertions, naming -dem_shapes.
+  PetscErrorCode check_single_spheres() const;
   PetscErrorCode update_fluid_fraction();
   PetscErrorCode max_particle_speed(PetscReal *speed) const;
 
