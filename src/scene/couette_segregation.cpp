@@ -1,7 +1,10 @@
 // Scene `couette_segregation`: the bi-disperse bed sheared by a laminar Couette flow of the
 // Couette paper (../shared/papers/004, Sec. 2.3; ../shared/CASES.md sec. 4): a box periodic in
 // x with no-slip floor and side walls, grains of two sizes deposited by gravity into a bed, a
-// lid moving at the speed of the grid's zmax wall (-bc_zmax_velocity) above the liquid.
+// lid moving at the speed of the grid's zmax wall (-bc_zmax_velocity) above the liquid. The
+// fluid, the DEM and their unresolved coupling (drag law, fluid fraction, smoothing, DEM
+// sub-steps) are those of CoupledBox (include/talus/scene/coupled_box.hpp), whose DEM walls on
+// the non-periodic sides are the floor, the side walls and the lid moving with the fluid's lid.
 //
 // Phases.
 //  1. Deposition (in setup, DEM alone; its time is not counted in t): -segregation_count
@@ -13,26 +16,37 @@
 //     -segregation_settle_speed (checked every 100 steps once the free-fall time from the top
 //     of the region has passed) or -segregation_deposit_time passes.
 //     Gravity is reduced by buoyancy, g (1 - rho_f / rho_p), as in liquid at rest (there is no
-//     drag in this phase: grains settle faster than in the liquid, to the same packing).
-//     Every grain must end below the lid (else the run stops: fewer grains or a taller box).
+//     drag in this phase: grains settle faster than in the liquid). The friction of the grains
+//     may be set apart for this phase (-segregation_deposit_friction): it sets how densely
+//     they pack, i.e. the bed height.
+//     The DEM runs on the fluid grid's decomposition with a halo of its own for this phase; the
+//     lid wall is taken out meanwhile. Every grain must end below the lid (else the run stops:
+//     fewer grains or a taller box).
 //  2. The bed is measured (bed_statistics.hpp): surface z_s (half the bulk packing fraction),
 //     liquid height h_f = lid - z_s, Re = u_lid h_f / nu, Shields numbers of both sizes,
 //     printed and written to segregation_summary.json; -segregation_tracked coarse grains are
 //     chosen from the surface to half the bed; the lid wall is added for the grains.
-//  3. The sheared run, t from 0 to -t_final (for now the lid wall shears the grains through
-//     contact only: the fluid and its coupling come with the coupled scene base,
-//     scene/coupled_box.hpp, when it is on main): every -segregation_sample_interval the mean height
+//  3. The coupled run, t from 0 to -t_final (CoupledBox::step). Buoyancy: with
+//     -segregation_buoyancy pressure_gradient (default) the grains feel -V_p grad p of the
+//     computed pressure (the paper's eq. 1, -coupling_pressure_gradient_force); with
+//     archimedes they feel the liquid at rest instead, g (1 - rho_f / rho_p), and no pressure
+//     gradient (why: in the packed bed the pore pressure that the change of fluid fraction
+//     raises, fed back through -V_p grad p a step later, oscillates with a growing amplitude,
+//     see cases/couette-segregation/couette-segregation.opts).
+//     Then: every -segregation_sample_interval the mean height
 //     of each class (segregation.csv) and the tracked grains (tracked_grains.csv); from
 //     -segregation_average_start on, the profiles are accumulated (bed_profile.csv at the end).
 //
 // Options: -segregation_count, -segregation_insert_height (m), -segregation_deposit_time (s),
-//          -segregation_settle_speed (m/s), -segregation_material, -segregation_wall_material,
-//          -segregation_tracked, -segregation_sample_interval (s), -segregation_average_start
-//          (s), -segregation_profile_bins; and those of the grid, fluid, DEM and insertion.
+//          -segregation_settle_speed (m/s), -segregation_deposit_friction,
+//          -segregation_buoyancy pressure_gradient|archimedes, -segregation_tracked, -segregation_sample_interval (s), -segregation_average_start
+//          (s), -segregation_profile_bins; and those of CoupledBox (-coupled_material...), the
+//          grid, fluid, DEM, insertion and coupling parts.
 // Outputs (in -output_dir): segregation_summary.json, segregation.csv (t, mean_height_fine,
 //   mean_height_coarse, count_fine, count_coarse), tracked_grains.csv (t, grain, id, x
 //   unwrapped, y, z, u_x, u_z), bed_profile.csv (z, phi, phi_fine, phi_coarse, u_x, after
-//   deposition: phi_deposited), snapshots spheres.xmf / bodies.xmf. Plots:
+//   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse
+//   after CoupledBox's; CoupledBox's snapshots. Plots:
 //   tools/plot_segregation.py. Case: cases/couette-segregation/. Test:
 //   tests/cases/segregation.cmake with tests/verification/segregation_check.cpp.
 #include <algorithm>
@@ -41,16 +55,9 @@
 
 #include "talus/core/options.hpp"
 #include "talus/diagnostics/bed_statistics.hpp"
-#include "talus/dem/insertion.hpp"
-#include "talus/dem/output.hpp"
-#include "talus/dem/removal.hpp"
-#include "talus/dem/system.hpp"
-#include "talus/flow/fluid.hpp"
-#include "talus/grid/grid.hpp"
 #include "talus/io/csv.hpp"
-#include "talus/parallel/dem_exchange.hpp"
+#include "talus/scene/coupled_box.hpp"
 #include "talus/scene/dem_step_limit.hpp"
-#include "talus/scene/scene.hpp"
 
 namespace talus::scene {
 
@@ -63,74 +70,49 @@ namespace diag = talus::diagnostics;
 // The paper's stated numbers (Sec. 2.3), printed next to ours.
 constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
 
-class CouetteSegregation final : public Scene {
+class CouetteSegregation final : public CoupledBox {
  public:
-  PetscErrorCode setup(const RunContext &ctx) override {
+  PetscErrorCode progress(std::string *line) override {
+    char text[96];
     PetscFunctionBeginUser;
-    ctx_ = ctx;
-    PetscCall(grid_.setup(ctx.comm));
-    PetscCall(fluid_.setup(grid_));
-    PetscCall(dem_.setup_from_options(ctx.comm));
+    PetscCall(CoupledBox::progress(line));
+    std::snprintf(text, sizeof text, "  mean height fine %.3f mm coarse %.3f mm",
+                  1e3 * (double)last_heights_[fine_], 1e3 * (double)last_heights_[coarse_]);
+    *line += text;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+ protected:
+  PetscErrorCode setup_case() override {
+    PetscFunctionBeginUser;
     PetscCall(read_options());
-    PetscCall(build_walls());
-    PetscCall(decomposition_.setup_from_dmda(grid_.cell_dm(), origin(), length()));
-    PetscCall(insertion_.setup(ctx.comm, &dem_.particles(), material_,
-                               dem_.materials().material(material_).density));
     PetscCall(check_size_classes());
-    // The halo must cover the DEM's skin (a fraction <= 1 of the smallest radius).
-    PetscCall(exchange_.setup(decomposition_, 0.5 * insertion_.sizes().diameters[fine_]));
     PetscCall(deposit());
     PetscCall(measure_bed());
-    PetscCall(snapshots_.setup(ctx.comm, ctx.output_dir));
-    PetscCall(segregation_.open(ctx.comm, ctx.output_dir + "/segregation.csv",
+    PetscCall(segregation_.open(ctx_.comm, ctx_.output_dir + "/segregation.csv",
                                 {"t", "mean_height_fine", "mean_height_coarse", "count_fine",
                                  "count_coarse"}));
-    PetscCall(tracks_.open(ctx.comm, ctx.output_dir + "/tracked_grains.csv",
+    PetscCall(tracks_.open(ctx_.comm, ctx_.output_dir + "/tracked_grains.csv",
                            diag::TrackedGrains::columns()));
     PetscCall(sample(0.0));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  PetscErrorCode stable_step(StepLimit *limit) override { return dem_step_limit(dem_, limit); }
-
-  PetscErrorCode step(PetscReal t, PetscReal dt) override {
+  PetscErrorCode after_step(PetscReal t) override {
     PetscFunctionBeginUser;
-    PetscCall(dem_.step(dt));
-    if (t + dt >= next_sample_ * (1 - 1e-12)) PetscCall(sample(t + dt));
+    if (t >= next_sample_ * (1 - 1e-12)) PetscCall(sample(t));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  std::vector<std::string> series_columns() const override {
-    return {"kinetic_energy", "sphere_contacts", "wall_contacts", "max_overlap"};
+  std::vector<std::string> case_columns() const override {
+    return {"mean_height_fine", "mean_height_coarse"};
   }
-  PetscErrorCode series_values(std::vector<PetscReal> *values) override {
-    PetscFunctionBeginUser;
-    const auto &s = dem_.contact_stats();
-    PetscReal sum[3] = {dem_.kinetic_energy(), (PetscReal)s.sphere_contacts,
-                        (PetscReal)s.wall_contacts};
-    PetscReal overlap = s.max_overlap;
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 3, MPIU_REAL, MPI_SUM, ctx_.comm));
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overlap, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
-    *values = {sum[0], sum[1], sum[2], overlap};
-    PetscFunctionReturn(PETSC_SUCCESS);
+  PetscErrorCode case_values(std::vector<PetscReal> *values) override {
+    *values = {last_heights_[fine_], last_heights_[coarse_]};
+    return PETSC_SUCCESS;
   }
 
-  PetscErrorCode progress(std::string *line) override {
-    char text[160];
-    PetscFunctionBeginUser;
-    std::snprintf(text, sizeof text, "mean height fine %.3f mm coarse %.3f mm",
-                  1e3 * (double)last_heights_[fine_], 1e3 * (double)last_heights_[coarse_]);
-    *line = text;
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-
-  PetscErrorCode write_snapshot(PetscInt index, PetscReal t) override {
-    PetscFunctionBeginUser;
-    PetscCall(snapshots_.write(index, t, dem_.particles()));
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-
-  PetscErrorCode finish(PetscReal t) override {
+  PetscErrorCode finish_case(PetscReal t) override {
     PetscFunctionBeginUser;
     PetscCall(segregation_.close());
     PetscCall(tracks_.close());
@@ -155,8 +137,7 @@ class CouetteSegregation final : public Scene {
 
   PetscErrorCode read_options() {
     PetscFunctionBeginUser;
-    const auto names = dem_.materials().names();
-    std::string material = names.front(), wall_material = names.front();
+    deposit_friction_ = dem_.materials().pair(insertion_.body_material(), insertion_.body_material()).friction;
     PetscOptionsBegin(ctx_.comm, "", "Couette segregation scene", "");
     PetscCall(opt::integer(PetscOptionsObject, "-segregation_count", "Grains deposited",
                            count_, &count_, 1));
@@ -170,11 +151,14 @@ class CouetteSegregation final : public Scene {
     PetscCall(opt::real(PetscOptionsObject, "-segregation_settle_speed",
                         "Deposition ends when the rms grain speed is below this (m/s)",
                         settle_speed_, &settle_speed_, opt::Positive));
-    PetscCall(opt::choice(PetscOptionsObject, "-segregation_material", "Material of the grains",
-                          names, material, &material));
-    PetscCall(opt::choice(PetscOptionsObject, "-segregation_wall_material",
-                          "Material of the floor, side walls and lid", names, wall_material,
-                          &wall_material));
+    PetscCall(opt::real(PetscOptionsObject, "-segregation_deposit_friction",
+                        "Sliding friction of the grains (with each other and the walls) while "
+                        "they settle; default: theirs",
+                        deposit_friction_, &deposit_friction_, opt::NonNegative));
+    PetscCall(opt::choice(PetscOptionsObject, "-segregation_buoyancy",
+                          "How the grains feel the liquid's pressure: pressure_gradient "
+                          "(-V_p grad p, eq. 1) or archimedes (the liquid at rest)",
+                          {"pressure_gradient", "archimedes"}, buoyancy_, &buoyancy_));
     PetscCall(opt::integer(PetscOptionsObject, "-segregation_tracked",
                            "Coarse grains tracked from the surface to half the bed", tracked_count_,
                            &tracked_count_, 0));
@@ -187,29 +171,18 @@ class CouetteSegregation final : public Scene {
     PetscCall(opt::integer(PetscOptionsObject, "-segregation_profile_bins",
                            "Height bins of the profiles over the box height", bins_, &bins_, 4));
     PetscOptionsEnd();
-    material_ = dem_.materials().index(material);
-    wall_material_ = dem_.materials().index(wall_material);
     PetscCheck(grid_.periodic(0) && !grid_.periodic(1) && !grid_.periodic(2), ctx_.comm,
                PETSC_ERR_USER_INPUT,
                "The Couette segregation box is periodic in x only: set -bc_xmin periodic "
                "-bc_xmax periodic and walls on the other sides");
-    PetscCheck(dem_.walls().empty(), ctx_.comm, PETSC_ERR_USER_INPUT,
-               "The Couette segregation scene builds its floor, side walls and lid from the "
-               "grid box; remove -dem_walls.");
+    PetscCheck(dem_.walls().size() == 4 && dem_.walls().back()->name() == grid::side_name(5),
+               ctx_.comm, PETSC_ERR_USER_INPUT,
+               "The Couette segregation scene takes its floor, side walls and lid from the "
+               "box walls of the coupled scene; remove -dem_walls and -coupled_box_walls false");
     PetscCheck(insert_height_ >= length().z(), ctx_.comm, PETSC_ERR_USER_INPUT,
                "-segregation_insert_height %g m is below the box top %g m: the grains are placed "
                "in the whole box and above it; use at least %g",
                (double)insert_height_, (double)length().z(), (double)length().z());
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-
-  PetscErrorCode build_walls() {
-    PetscFunctionBeginUser;
-    const Vec3 lo = origin(), hi = origin() + length();
-    auto &walls = dem_.walls();
-    walls.push_back(dem::make_plane_wall("floor", wall_material_, lo, Vec3::UnitZ()));
-    walls.push_back(dem::make_plane_wall("y_low", wall_material_, lo, Vec3::UnitY()));
-    walls.push_back(dem::make_plane_wall("y_high", wall_material_, hi, -Vec3::UnitY()));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
@@ -229,20 +202,15 @@ class CouetteSegregation final : public Scene {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  PetscReal grain_density() const { return dem_.materials().material(material_).density; }
+  // The material of the box walls (the lid is the last of them).
+  int walls_material() { return dem_.walls().back()->material(); }
 
-  PetscErrorCode fluid_properties(PetscReal *rho, PetscReal *nu) const {
-    PetscReal mu;
-    PetscFunctionBeginUser;
-    PetscCall(VecMax(fluid_.density(), nullptr, rho));
-    PetscCall(VecMax(fluid_.viscosity(), nullptr, &mu));
-    *nu = mu / *rho;
-    PetscFunctionReturn(PETSC_SUCCESS);
+  PetscReal grain_density() const {
+    return dem_.materials().material(insertion_.body_material()).density;
   }
 
   // Phase 1 (see the top of the file).
   PetscErrorCode deposit() {
-    PetscReal rho_f = 0, nu = 0;
     PetscFunctionBeginUser;
     auto &particles = dem_.particles();
     const Vec3 lo = origin(), l = length();
@@ -253,12 +221,28 @@ class CouetteSegregation final : public Scene {
                "Only %" PetscInt_FMT " of -segregation_count %" PetscInt_FMT " grains fit at "
                "random below -segregation_insert_height %g m; raise it",
                placed, count_, (double)insert_height_);
-    PetscCall(exchange_.rebuild(particles, &dem_.contact_history(), 0));
-    parallel::connect(dem_, exchange_);
+    // The DEM alone: a halo of this phase (the base builds its own afterwards, with ghosts
+    // cleared) and no lid over the falling grains.
+    auto lid = std::move(dem_.walls().back());
+    dem_.walls().pop_back();
+    parallel::DemExchange exchange;
+    PetscCall(exchange.setup(decomposition_));
+    PetscCall(parallel::initial_rebuild(dem_, exchange, 0));
+    parallel::connect(dem_, exchange);
+    // Friction of the grains among themselves and with the walls while they settle.
+    auto &materials = dem_.materials();
+    const int grain = insertion_.body_material(), wall = walls_material();
+    const dem::PairProperties grain_pair = materials.pair(grain, grain);
+    const dem::PairProperties wall_pair = materials.pair(grain, wall);
+    dem::PairProperties settling = grain_pair;
+    settling.friction = deposit_friction_;
+    materials.set_pair(grain, grain, settling);
+    settling = wall_pair;
+    settling.friction = deposit_friction_;
+    materials.set_pair(grain, wall, settling);
 
-    PetscCall(fluid_properties(&rho_f, &nu));
     const Vec3 gravity = dem_.gravity();
-    dem_.set_gravity(gravity * (1.0 - rho_f / grain_density()));
+    dem_.set_gravity(gravity * (1.0 - fluid_density() / grain_density()));
     // Settling is judged only after the free-fall time from the top of the region.
     const PetscReal fall_time = std::sqrt(2 * insert_height_ / dem_.gravity().norm());
     const double start = MPI_Wtime();
@@ -282,7 +266,11 @@ class CouetteSegregation final : public Scene {
       ++steps;
     }
     PetscCall(rms_speed(&rms));
+    materials.set_pair(grain, grain, grain_pair);
+    materials.set_pair(grain, wall, wall_pair);
     dem_.set_gravity(gravity);
+    dem_.set_exchange({}, {});
+    particles.clear_ghosts();
     deposit_seconds_ = MPI_Wtime() - start;
     deposit_t_ = t;
     deposit_steps_ = steps;
@@ -293,19 +281,23 @@ class CouetteSegregation final : public Scene {
                           " steps, %.1f s wall), rms speed %.3g m/s%s\n",
                           count_, (double)t, steps, deposit_seconds_, (double)rms,
                           rms < settle_speed_ ? "" : " (NOT below -segregation_settle_speed)"));
-    // Every grain below the lid, which is now added.
+    // Every grain below the lid, which goes back.
     PetscReal top = PETSC_MIN_REAL;
     const auto &b = particles.bodies();
     for (PetscInt p = 0; p < particles.owned_bodies(); ++p)
       top = std::max(top, b.position[p].z() + 0.5 * b.diameter[p]);
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &top, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
-    const PetscReal lid = origin().z() + length().z();
-    PetscCheck(top < lid, ctx_.comm, PETSC_ERR_USER_INPUT,
+    const PetscReal lid_height = origin().z() + length().z();
+    PetscCheck(top < lid_height, ctx_.comm, PETSC_ERR_USER_INPUT,
                "The deposited bed reaches z = %g m, above the lid at %g m: lower "
                "-segregation_count or raise the box (-domain_length)",
-               (double)top, (double)lid);
-    dem_.walls().push_back(dem::make_plane_wall("lid", wall_material_, origin() + length(),
-                                                -Vec3::UnitZ(), Vec3(lid_speed(), 0, 0)));
+               (double)top, (double)lid_height);
+    dem_.walls().push_back(std::move(lid));
+    if (buoyancy_ == "archimedes") {
+      // The weight of the grains less that of the liquid they displace, in place of -V_p grad p.
+      coupling_.forces().pressure_gradient = false;
+      dem_.set_gravity(gravity * (1.0 - fluid_density() / grain_density()));
+    }
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
@@ -324,7 +316,6 @@ class CouetteSegregation final : public Scene {
 
   // Phase 2 (see the top of the file).
   PetscErrorCode measure_bed() {
-    PetscReal rho_f = 0, nu = 0;
     PetscFunctionBeginUser;
     const Vec3 lo = origin(), l = length();
     PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
@@ -333,9 +324,10 @@ class CouetteSegregation final : public Scene {
     profiles_.reset();
     PetscCall(diag::bed_surface_height(deposited_.z, deposited_.phi, profiles_.bin_height(),
                                        &surface_, &bulk_phi_));
-    PetscCall(fluid_properties(&rho_f, &nu));
+    const PetscReal rho_f = fluid_density(), nu = fluid_viscosity() / rho_f;
     const auto &d = insertion_.sizes().diameters;
-    const PetscReal g = dem_.gravity().norm();
+    const auto &gf = fluid_.gravity();  // the DEM's may be reduced by buoyancy by now
+    const PetscReal g = std::sqrt(gf[0] * gf[0] + gf[1] * gf[1] + gf[2] * gf[2]);
     liquid_height_ = lo.z() + l.z() - surface_;
     const auto fine = diag::couette_numbers(lid_speed(), liquid_height_, nu, rho_f,
                                             grain_density(), g, d[fine_]);
@@ -416,23 +408,15 @@ class CouetteSegregation final : public Scene {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  RunContext ctx_;
-  grid::Grid grid_;
-  flow::Fluid fluid_;
-  dem::DemSystem dem_;
-  parallel::Decomposition decomposition_;
-  parallel::DemExchange exchange_;
-  dem::Insertion insertion_;
-  dem::ParticleOutput snapshots_;
   diag::BedProfiles profiles_;
   diag::BedProfiles::Result deposited_;
   diag::TrackedGrains tracked_;
   io::CsvWriter segregation_, tracks_;
 
   PetscInt count_ = 10236, tracked_count_ = 5, bins_ = 60;
-  PetscReal insert_height_ = 0.075, deposit_time_ = 1.0, settle_speed_ = 5e-3;
+  PetscReal insert_height_ = 0.075, deposit_time_ = 1.0, settle_speed_ = 5e-3, deposit_friction_ = 0;
   PetscReal sample_interval_ = 0.1, average_start_ = 0.0, next_sample_ = 0.0;
-  std::int32_t material_ = 0, wall_material_ = 0, fine_ = 0, coarse_ = 1;
+  std::int32_t fine_ = 0, coarse_ = 1;
 
   PetscReal deposit_t_ = 0, deposit_rms_ = 0;
   PetscInt deposit_steps_ = 0;
@@ -440,6 +424,7 @@ class CouetteSegregation final : public Scene {
   PetscReal surface_ = 0, bulk_phi_ = 0, liquid_height_ = 0, reynolds_ = 0, shear_stress_ = 0;
   PetscReal shields_fine_ = 0, shields_coarse_ = 0;
   std::vector<PetscReal> last_heights_;
+  std::string buoyancy_ = "pressure_gradient";
 };
 
 }  // namespace

@@ -5,7 +5,6 @@
 set(TALUS_DIR ${CMAKE_SOURCE_DIR})
 talus_add_case(NAME segregation_tiny
                ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
-                    -options_unused_warn
                     -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 300
                     -t_final 0.02 -segregation_sample_interval 0.005
                     -segregation_average_start 0 -segregation_profile_bins 60
