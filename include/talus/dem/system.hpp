@@ -14,6 +14,10 @@
 //                        contact (Hertz time, or half the damped period of a linear spring)
 //   -dem_dt_rayleigh_fraction safe step as a fraction of the Rayleigh time (Hertzian models)
 //   -dem_dt_reference_speed   lowest impact speed used for the Hertz time (m/s)
+//   -dem_sort_interval   neighbour-list builds between re-orderings of the owned bodies in
+//                        memory by grid cell (0: never; default 1, at every build, which a
+//                        restart reproduces exactly). Body indices change then (ids do not;
+//                        layout_version() changes): hold bodies by id across steps.
 // Time-step limits: Rayleigh time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the
 // smallest sphere; Hertz time t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) (centrifuge paper eq. 22).
 // A step above the safe limit is refused with the limit and these options in the message.
@@ -111,6 +115,8 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
+  // Orders the owned bodies by cell (ghosts are cleared: call only when every list rebuilds).
+  PetscErrorCode sort_bodies();
   // The step limit for this rank's largest body speed `vmax`, reduced over ranks together
   // with `room` (how far the coming drift may still go before a neighbour list is stale):
   // *rebuild is true on every rank when the smallest room is negative.
@@ -134,6 +140,7 @@ class DemSystem {
   ContactBatch batch_;
   std::vector<Vec3> contact_point_;   // parallel to batch_
   std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pairs first, then walls)
+  std::vector<PetscInt> body_i_, body_j_;  // batch entry -> the two bodies (-1: a wall)
   ContactStats stats_;
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   PetscReal skin_fraction_ = 0.5;
@@ -141,10 +148,14 @@ class DemSystem {
   PetscReal rayleigh_fraction_ = 1.0;
   PetscReal reference_speed_ = 1.0;
   bool forces_ready_ = false;
+  PetscInt sort_interval_ = 1, next_sort_build_ = 0;
+  CellGrid sort_grid_;
+  std::vector<PetscInt> sort_members_;
   // Cache of the step limit's per-material smallest radius and mass (this rank's), and the
   // store layout it was computed for.
   std::vector<PetscReal> limit_radius_, limit_mass_;
   std::uint64_t limit_layout_ = ~std::uint64_t(0);
+  std::vector<PetscReal> limit_reduce_;
   PetscLogEvent contact_event_ = -1, integrate_event_ = -1;
 };
 
