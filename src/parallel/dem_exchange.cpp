@@ -36,7 +36,7 @@ PetscErrorCode DemExchange::rebuild(dem::ParticleStore &store, BodyAttachment *h
   PetscCall(halo_.build(*decomposition_, store, stats_.cutoff));
   ++stats_.rebuilds;
   stats_.migrated += m.sent;
-  stats_.bytes_sent += m.bytes_sent;
+  stats_.bytes_sent += m.bytes_sent + halo_.stats().build_bytes;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -198,6 +198,9 @@ PetscErrorCode Halo::build(const Decomposition &dec, dem::ParticleStore &store, 
   stats_.update_bytes = (PetscInt64)sizeof(PetscReal) *
                         (13 * (PetscInt64)bodies_.sent_remote() + 3 * (PetscInt64)spheres_.sent_remote());
   stats_.reverse_bytes = (PetscInt64)sizeof(PetscReal) * 6 * remote_ghosts;
+  // Build: the body records, and per sphere its position, radius, index and material.
+  stats_.build_bytes = (PetscInt64)record * bodies_.sent_remote() +
+                       (PetscInt64)(4 * sizeof(PetscReal) + 2 * sizeof(int)) * spheres_.sent_remote();
   PetscCall(PetscLogEventEnd(halo_event, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

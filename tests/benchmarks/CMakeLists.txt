@@ -10,16 +10,14 @@ add_custom_target(benchmark_pour
                   DEPENDS talus USES_TERMINAL
                   COMMENT "DEM pour benchmark against LIGGGHTS (about 20 minutes on one core)")
 
-# Parallel DEM: strong scaling 1 -> 2 ranks and communication volume at 4 and 8 ranks of a
-# 50,000-sphere pour (parallel_dem_benchmark.py prints the table).
-add_executable(parallel_dem_benchmark parallel_dem_benchmark.cpp)
-target_link_libraries(parallel_dem_benchmark PRIVATE talus_core)
-set_target_properties(parallel_dem_benchmark PROPERTIES EXCLUDE_FROM_ALL TRUE)
+# Parallel DEM through the pour scene: strong scaling 1 -> 2 ranks of the 50,000-sphere pour,
+# communication volume at 4 and 8 ranks, LIGGGHTS on 2 ranks (parallel_pour_benchmark.py
+# prints the table).
 add_custom_target(benchmark_parallel_dem
-                  COMMAND ${TALUS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/parallel_dem_benchmark.py
-                          --exe $<TARGET_FILE:parallel_dem_benchmark> --mpiexec ${TALUS_MPIEXEC}
-                  DEPENDS parallel_dem_benchmark USES_TERMINAL
-                  COMMENT "Parallel DEM scaling and communication benchmark (a few minutes)")
+                  COMMAND ${TALUS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/parallel_pour_benchmark.py
+                          --talus $<TARGET_FILE:talus> --mpiexec ${TALUS_MPIEXEC}
+                  DEPENDS talus USES_TERMINAL
+                  COMMENT "Parallel DEM scaling, communication and LIGGGHTS benchmark (10-20 minutes)")
 
 # Flow: cost of the pressure Poisson solve, BoomerAMG fragments against geometric multigrid, on
 # 32^3-128^3 cells at constant density and across a 1000:1 jump, on 1 and 2 ranks

@@ -7,6 +7,7 @@
 // steps, which include several migrations and periodic crossings.
 #include <gtest/gtest.h>
 
+#include "parallel_pour_fixture.hpp"
 #include "parallel_test_bodies.hpp"
 #include "talus/parallel/dem_exchange.hpp"
 
@@ -15,19 +16,13 @@ using talus::test::Vec3;
 
 namespace {
 
-struct Series {
-  std::vector<double> px, py, pz, energy;
-  std::vector<long long> count;
-  int rebuilds = 0;
-};
-
-PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
+PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, test::PourSeries *out) {
   PetscMPIInt rank, size;
   PetscFunctionBeginUser;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   parallel::Decomposition dec;
-  PetscCall(dec.setup_box(comm, Vec3::Zero(), Vec3(0.8, 0.4, 0.5), {periodic_x, false, false}, {}, {16, 8, 10}));
+  PetscCall(test::setup_pour_box(comm, periodic_x, &dec));
   dem::ParticleStore store;
   const std::int32_t rod = store.add_template(test::three_sphere_template());
   for (std::int64_t id = rank; id < 260; id += size) {
@@ -61,8 +56,7 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
         B.torque[a] += (p - B.position[a]).cross(f), B.torque[b] += (p - B.position[b]).cross(-f);
       }
     PetscCall(exchange.reverse_sum(store));
-    double local[5] = {0, 0, 0, 0, 0}, global[5];
-    double moved = 0;
+    double momentum[3] = {0, 0, 0}, energy = 0, moved = 0;
     for (PetscInt b = 0; b < store.owned_bodies(); ++b) {
       B.velocity[b] += dt * (B.force[b] / B.mass[b] + Vec3(0, 0, -9.81));
       B.angular_momentum[b] += dt * B.torque[b];
@@ -72,15 +66,11 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
         if (B.position[b][d] < lo) B.position[b][d] = 2 * lo - B.position[b][d], B.velocity[b][d] *= -1;
         if (B.position[b][d] > hi) B.position[b][d] = 2 * hi - B.position[b][d], B.velocity[b][d] *= -1;
       }
-      for (int d = 0; d < 3; ++d) local[d] += B.mass[b] * B.velocity[b][d];
-      local[3] += 0.5 * B.mass[b] * B.velocity[b].squaredNorm() + B.angular_momentum[b].squaredNorm();
-      local[4] += 1;
+      for (int d = 0; d < 3; ++d) momentum[d] += B.mass[b] * B.velocity[b][d];
+      energy += 0.5 * B.mass[b] * B.velocity[b].squaredNorm() + B.angular_momentum[b].squaredNorm();
       moved = std::max(moved, (B.position[b] - reference[b]).norm());
     }
-    MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_SUM, comm);
-    out->px.push_back(global[0]), out->py.push_back(global[1]), out->pz.push_back(global[2]);
-    out->energy.push_back(global[3]);
-    out->count.push_back(static_cast<long long>(global[4]));
+    out->record(comm, momentum, energy, store.owned_bodies());
     store.update_owned_spheres();
     bool stale;
     PetscCall(exchange.any_rank(moved > 0.5 * skin, &stale));
@@ -99,29 +89,6 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
 
 class ParallelPour : public ::testing::TestWithParam<bool> {};
 
-TEST_P(ParallelPour, MatchesTheOneRankRun) {
-  PetscMPIInt rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  const int steps = 200;
-  Series serial, parallel_run;
-  if (rank == 0) {
-    ASSERT_EQ(pour(MPI_COMM_SELF, GetParam(), steps, &serial), 0);
-  }
-  ASSERT_EQ(pour(PETSC_COMM_WORLD, GetParam(), steps, &parallel_run), 0);
-  EXPECT_GT(parallel_run.rebuilds, 3);
-  if (rank != 0) return;
-  double worst = 0;
-  for (int k = 0; k < steps; ++k) {
-    ASSERT_EQ(parallel_run.count[k], 260);
-    const double p_scale = std::abs(serial.px[k]) + std::abs(serial.py[k]) + std::abs(serial.pz[k]);
-    for (auto [a, b] : {std::pair{parallel_run.px[k], serial.px[k]}, {parallel_run.py[k], serial.py[k]},
-                        {parallel_run.pz[k], serial.pz[k]}})
-      worst = std::max(worst, std::abs(a - b) / p_scale);
-    worst = std::max(worst, std::abs(parallel_run.energy[k] - serial.energy[k]) / serial.energy[k]);
-  }
-  EXPECT_LT(worst, 1e-10) << "largest relative difference of momentum or kinetic energy";
-  std::printf("pour (periodic x: %d): largest relative difference to the 1-rank run over %d steps: %.2e\n",
-              (int)GetParam(), steps, worst);
-}
+TEST_P(ParallelPour, MatchesTheOneRankRun) { test::expect_matches_one_rank(pour, GetParam(), 200, 260, 4); }
 
 INSTANTIATE_TEST_SUITE_P(ClosedAndPeriodic, ParallelPour, ::testing::Values(false, true));

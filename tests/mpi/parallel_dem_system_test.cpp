@@ -3,12 +3,14 @@
 // a pour of spheres under gravity in a closed box and in a box periodic in x. Every step the
 // body count is conserved, and the total momentum and kinetic energy match the one-rank run
 // to 1e-10 relative over 300 steps (issue 4; later, rounding differences grow chaotically).
+// The DEM's own skin and rebuild decision (DemSystem::step) are used, as in the scenes.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "talus/dem/system.hpp"
 #include "talus/dem/walls.hpp"
+#include "parallel_pour_fixture.hpp"
 #include "talus/parallel/dem_exchange.hpp"
 
 using namespace talus;
@@ -16,32 +18,25 @@ using dem::Vec3;
 
 namespace {
 
-struct Series {
-  std::vector<double> p, energy;
-  std::vector<long long> count;
-  int rebuilds = 0;
-};
-
-PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
-  PetscMPIInt rank, size;
+PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, test::PourSeries *out) {
+  PetscMPIInt rank;
   PetscFunctionBeginUser;
   MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
   PetscCall(PetscOptionsInsertString(nullptr, "-dem_material_particle_E 1e7 -dem_material_wall_E 1e7"));
   dem::DemSystem system;
   PetscCall(system.setup_from_options(comm));
   PetscCall(PetscOptionsClearValue(nullptr, "-dem_material_particle_E"));
   PetscCall(PetscOptionsClearValue(nullptr, "-dem_material_wall_E"));
-  const Vec3 length(0.8, 0.4, 0.5);
+  parallel::Decomposition dec;
+  PetscCall(test::setup_pour_box(comm, periodic_x, &dec));
+  const Vec3 length = dec.length();
   const int wall = system.materials().index("wall");
   auto &walls = system.walls();
   for (int d = periodic_x ? 1 : 0; d < 3; ++d) {
     walls.push_back(dem::make_plane_wall("low", wall, Vec3::Zero(), Vec3::Unit(d)));
     walls.push_back(dem::make_plane_wall("high", wall, length, -Vec3::Unit(d)));
   }
-  parallel::Decomposition dec;
-  PetscCall(dec.setup_box(comm, Vec3::Zero(), length, {periodic_x, false, false}, {}, {16, 8, 10}));
-  // 300 spheres on a jittered lattice, random velocities: the same set on every rank count.
+  // 384 spheres on a jittered lattice, random velocities: the same set on every rank count.
   const double rho = system.materials().material(0).density;
   std::int64_t id = 0;
   for (int i = 0; i < 16; ++i)
@@ -58,10 +53,8 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
         if (dec.owner(b.position) == rank) PetscCall(system.particles().add_body(b));
       }
   parallel::DemExchange exchange;
-  // Cutoff skin: at least the largest skin of any rank (the DEM's skin is a fraction of the
-  // smallest sphere radius it holds; 0.5 of the largest radius bounds it).
-  PetscCall(exchange.setup(dec, 0.5 * 0.0175));
-  PetscCall(exchange.rebuild(system.particles(), &system.contact_history(), 0));
+  PetscCall(exchange.setup(dec));
+  PetscCall(parallel::initial_rebuild(system, exchange, 0));
   parallel::connect(system, exchange);
   dem::StepLimitInfo limit;
   PetscCall(system.stable_step(&limit));
@@ -69,14 +62,10 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
   for (int s = 0; s < steps; ++s) {
     PetscCall(system.step(dt));
     const auto &B = system.particles().bodies();
-    double local[5] = {0, 0, 0, system.kinetic_energy(), (double)system.particles().owned_bodies()}, global[5];
+    double momentum[3] = {0, 0, 0};
     for (PetscInt b = 0; b < system.particles().owned_bodies(); ++b)
-      for (int d = 0; d < 3; ++d) local[d] += B.mass[b] * B.velocity[b][d];
-    MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_SUM, comm);
-    out->p.push_back(std::abs(global[0]) + std::abs(global[1]) + std::abs(global[2]));
-    for (int d = 0; d < 3; ++d) out->p.push_back(global[d]);
-    out->energy.push_back(global[3]);
-    out->count.push_back(static_cast<long long>(global[4]));
+      for (int d = 0; d < 3; ++d) momentum[d] += B.mass[b] * B.velocity[b][d];
+    out->record(comm, momentum, system.kinetic_energy(), system.particles().owned_bodies());
   }
   out->rebuilds = exchange.stats().rebuilds;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -87,26 +76,7 @@ PetscErrorCode pour(MPI_Comm comm, bool periodic_x, int steps, Series *out) {
 class ParallelDemSystem : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ParallelDemSystem, PourMatchesTheOneRankRun) {
-  PetscMPIInt rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  const int steps = 300;
-  Series serial, run;
-  if (rank == 0) {
-    ASSERT_EQ(pour(MPI_COMM_SELF, GetParam(), steps, &serial), 0);
-  }
-  ASSERT_EQ(pour(PETSC_COMM_WORLD, GetParam(), steps, &run), 0);
-  EXPECT_GT(run.rebuilds, 1);
-  if (rank != 0) return;
-  double worst = 0;
-  for (int k = 0; k < steps; ++k) {
-    ASSERT_EQ(run.count[k], 384);
-    const double scale = serial.p[4 * k];
-    for (int d = 1; d < 4; ++d) worst = std::max(worst, std::abs(run.p[4 * k + d] - serial.p[4 * k + d]) / scale);
-    worst = std::max(worst, std::abs(run.energy[k] - serial.energy[k]) / serial.energy[k]);
-  }
-  EXPECT_LT(worst, 1e-10);
-  std::printf("DEM system pour (periodic x: %d): %d rebuilds, largest relative difference to 1 rank: %.2e\n",
-              (int)GetParam(), run.rebuilds, worst);
+  test::expect_matches_one_rank(pour, GetParam(), 300, 384, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(ClosedAndPeriodic, ParallelDemSystem, ::testing::Values(false, true));

@@ -12,6 +12,7 @@
 //  - RestartOnOtherRanks: a run continued from the T/2 checkpoint on another rank count
 //    against the uninterrupted run: the same body count every step, momentum and kinetic
 //    energy within 1e-8 relative over the continued steps.
+//  - PackingWithinNoise: the settled pour on 2 ranks against one rank, bulk packing fraction.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -107,4 +108,18 @@ TEST(ParallelPourCheck, RestartOnOtherRanks) {
   EXPECT_LT(worst, 1e-8);
   std::printf("continued steps %g-%g on another rank count: largest relative difference %.2e\n",
               step.front(), step.back(), worst);
+}
+
+// The 2400-sphere pour settled on 2 ranks against the one-rank run (pour_spheres): the same
+// count, and bulk packing fractions within 0.01 of each other: the core holds ~900 spheres,
+// and runs whose rounding differs (like runs with other seeds) scatter by a few 1e-3
+// (LIGGGHTS on the same scene: 0.606-0.612, ../shared/peers/README.md).
+TEST(ParallelPourCheck, PackingWithinNoise) {
+  const Table run = talus::test::read_csv(talus::test::case_output_dir() + "/pour.csv");
+  const Table ref = talus::test::read_csv(reference_dir() + "/pour.csv");
+  EXPECT_EQ(run.at("count")[0], ref.at("count")[0]);
+  EXPECT_GT(run.at("n_core")[0], 500);
+  EXPECT_NEAR(run.at("phi_core")[0], ref.at("phi_core")[0], 0.01);
+  std::printf("phi_core %.4f on %g ranks, %.4f on one rank (n_core %g, %g)\n", run.at("phi_core")[0],
+              run.at("ranks")[0], ref.at("phi_core")[0], run.at("n_core")[0], ref.at("n_core")[0]);
 }

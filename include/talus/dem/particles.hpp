@@ -122,6 +122,29 @@ class ParticleStore {
   // Appends an owned body and its spheres. Ghosts must be cleared first (they sit after the
   // owned entries); an unknown template or a non-positive diameter or density is an error.
   PetscErrorCode add_body(const NewBody &b, PetscInt *index = nullptr);
+  // Appends an owned body whose whole row is already known (migration, checkpoints): `fill`
+  // writes every column of the new row `b` of `bodies`; the store derives only the body's
+  // spheres (first_sphere and sphere_count are set afterwards), so mass, inertia, orientation
+  // and velocities keep every bit. Ghosts must be cleared first; an unknown template is an
+  // error. Covered by tests/mpi/parallel_migration_test.cpp and the checkpoint tests.
+  template <class Fill>
+  PetscErrorCode append_owned_row(Fill &&fill) {
+    PetscFunctionBeginUser;
+    PetscCheck(total_bodies() == owned_bodies_ && total_spheres() == owned_spheres_, PETSC_COMM_SELF,
+               PETSC_ERR_ORDER, "Clear the ghost particles before adding owned bodies");
+    const PetscInt b = total_bodies();
+    bodies_.for_each_field([](auto &column) { column.emplace_back(); });
+    fill(bodies_, b);
+    PetscCheck(bodies_.template_index[b] >= 0 && bodies_.template_index[b] < (std::int32_t)templates_.size(),
+               PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+               "Body %lld arrived with template %d but only %zu templates are defined",
+               (long long)bodies_.id[b], (int)bodies_.template_index[b], templates_.size());
+    append_spheres_of(b);
+    owned_bodies_ = total_bodies();
+    owned_spheres_ = total_spheres();
+    ++layout_version_;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   // Removes the owned bodies at `indices` (any order, no repeats), keeping the order of the
   // others, and rebuilds the owned spheres. Ghosts must be cleared first.
   PetscErrorCode remove_bodies(std::span<const PetscInt> indices);

@@ -51,6 +51,7 @@ inline bool computes_contact(PetscInt a, PetscInt b, PetscInt owned_bodies,
 
 struct HaloStats {
   PetscInt ghost_bodies = 0, ghost_spheres = 0;
+  PetscInt64 build_bytes = 0;    // sent to other ranks by the last build()
   PetscInt64 update_bytes = 0;   // sent to other ranks by one update()
   PetscInt64 reverse_bytes = 0;  // sent to other ranks by one reverse_sum()
 };

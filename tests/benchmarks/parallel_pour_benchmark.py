@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Parallel DEM benchmark (issue 4) through the pour scene (src/scene/pour.cpp): strong scaling
+of the 50,000-sphere pour (cases/pour/pour.opts -pour_count 50000 -pour_width 0.45) from 1 to
+2 ranks, the communication volume per step at 4 and 8 ranks (oversubscribed on 2 cores: only
+--volume-steps steps, their times are not scaling figures), and LIGGGHTS 3.8 on 2 ranks on the
+same scene (../shared/peers/liggghts/in.settle, as run.sh runs it), with the Talus/LIGGGHTS
+ratio of sphere-steps per second measured in this one run. --pour-time shortens the pour phase
+of both codes alike (in.settle's tpour, Talus' -pour_settle_time; the settled phase is 2000
+steps in both): 0.6 s is the full scene, the default 0.05 s keeps the run short on a loaded
+machine (then the "settled" phase is still the early pour, few contacts). Prints the machine's load average before and after (the
+machine is shared). Columns: time per step (slowest rank, insertion excluded), parallel
+efficiency t1 / (P tP), ghost spheres (all ranks, at the end), bytes sent to other ranks per
+step (all ranks, halo builds and updates, migrations, reverse sums), halo rebuilds."""
+import argparse, csv, os, re, subprocess, tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+source = os.path.dirname(os.path.dirname(here))
+p = argparse.ArgumentParser()
+p.add_argument("--talus", required=True)
+p.add_argument("--mpiexec", default="mpiexec")
+p.add_argument("--count", type=int, default=50000)
+p.add_argument("--width", type=float, default=0.45)
+p.add_argument("--full-ranks", default="1,2", help="rank counts run to the end (scaling)")
+p.add_argument("--volume-ranks", default="4,8", help="rank counts run for --volume-steps only")
+p.add_argument("--volume-steps", type=int, default=2000)
+p.add_argument("--pour-time", type=float, default=0.05)
+p.add_argument("--liggghts", default=os.path.join(os.path.dirname(source), "shared", "peers", "liggghts", "in.settle"))
+p.add_argument("--liggghts-ranks", type=int, default=2)
+a = p.parse_args()
+env = dict(os.environ, OMP_NUM_THREADS="1", TALUS_DIR=source)
+print("load average before: %.2f %.2f %.2f" % os.getloadavg(), flush=True)
+
+
+def talus(ranks, extra):
+    with tempfile.TemporaryDirectory() as out:
+        cmd = [a.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks),
+               a.talus, "-options_file", os.path.join(source, "cases", "pour", "pour.opts"),
+               "-pour_count", str(a.count), "-pour_width", str(a.width), "-output_dir", out,
+               "-pour_settle_time", str(a.pour_time), "-t_final", str(a.pour_time + 0.1)] + extra
+        subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+        with open(os.path.join(out, "pour.csv")) as f:
+            row = next(csv.DictReader(f))
+    return {k: float(v) for k, v in row.items()}
+
+
+rows = [(n, talus(n, [])) for n in map(int, a.full_ranks.split(","))]
+rows += [(n, talus(n, ["-max_steps", str(a.volume_steps)])) for n in map(int, a.volume_ranks.split(","))]
+with tempfile.TemporaryDirectory() as work:
+    subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n",
+                    str(a.liggghts_ranks), "liggghts", "-in", a.liggghts, "-var", "N", str(a.count),
+                    "-var", "L", str(a.width), "-var", "px", str(a.liggghts_ranks), "-var", "tpour",
+                    str(a.pour_time), "-log", "log.txt"], cwd=work, env=env, capture_output=True,
+                   text=True, check=True)
+    lig = open(os.path.join(work, "log.txt")).read()
+# LIGGGHTS' loops: insertion, pour+settle, settled.
+loops = re.findall(r"Loop time of ([0-9.e+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", lig)
+lig_rate = {name: int(n) * int(s) / float(t) for name, (t, _, s, n) in zip(["insert", "pour+settle", "settled"], loops)}
+print("load average after: %.2f %.2f %.2f" % os.getloadavg())
+
+t1 = rows[0][1]["seconds"] / rows[0][1]["steps"]
+print(f"\n{'ranks':>5} {'steps':>6} {'time/step (ms)':>14} {'efficiency':>10} {'ghost spheres':>13} "
+      f"{'bytes/step':>11} {'rebuilds':>8}")
+for n, r in rows:
+    t = r["seconds"] / r["steps"]
+    eff = f"{t1 / (n * t):.2f}" if r["steps"] == rows[0][1]["steps"] else "-"
+    print(f"{n:>5} {int(r['steps']):>6} {1e3 * t:>14.2f} {eff:>10} {int(r['ghost_spheres']):>13} "
+          f"{int(r['bytes_per_step']):>11} {int(r['neighbor_builds']):>8}")
+mine = [r for n, r in rows if n == a.liggghts_ranks and r["steps"] == rows[0][1]["steps"]]
+if mine:
+    r = mine[0]
+    print(f"\nsphere-steps/s on {a.liggghts_ranks} ranks, pour+settle: talus={r['sphere_steps_per_s']:.4g} "
+          f"liggghts={lig_rate.get('pour+settle', 0):.4g} ratio={r['sphere_steps_per_s'] / lig_rate.get('pour+settle', 1):.3f}; "
+          f"settled: talus={r['settled_sphere_steps_per_s']:.4g} liggghts={lig_rate.get('settled', 0):.4g} "
+          f"ratio={r['settled_sphere_steps_per_s'] / lig_rate.get('settled', 1):.3f}")
