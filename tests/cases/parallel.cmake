@@ -121,7 +121,8 @@ talus_add_failure_test(NAME impact_on_two_ranks NP 2
 # after 14,000 steps the trajectories differ (rounding grows chaotically), the statistics do not.
 talus_parallel_run(NAME parallel_pour_packing.np2 NP 2 OUT ${TALUS_TEST_OUTPUT}/parallel_pour_packing.np2
                    ARGS -options_file ${TALUS_DIR}/cases/pour/pour.opts -pour_count 2400 -pour_width 0.11)
-set_tests_properties(case.parallel_pour_packing.np2 PROPERTIES LABELS "mpi;verification")
+# ~15 s on an idle machine, minutes under load (2 ranks on 2 busy cores): label slow.
+set_tests_properties(case.parallel_pour_packing.np2 PROPERTIES LABELS "mpi;verification;slow")
 talus_parallel_check(NAME parallel_pour_packing.np2 FILTER ParallelPourCheck.PackingWithinNoise
                      OUT ${TALUS_TEST_OUTPUT}/parallel_pour_packing.np2
                      REFERENCE ${TALUS_TEST_OUTPUT}/pour_spheres
