@@ -40,6 +40,10 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
   PetscCall(opt::real(PetscOptionsObject, "-dem_dt_reference_speed",
                       "Lowest impact speed for the Hertz contact time of the step limit (m/s)",
                       reference_speed_, &reference_speed_, opt::Positive));
+  PetscCall(opt::integer(PetscOptionsObject, "-dem_sort_interval",
+                         "Neighbour-list builds between spatial re-orderings of the bodies in "
+                         "memory (0: never; 1, every build, keeps restarts bit-identical)",
+                         sort_interval_, &sort_interval_, 0));
   PetscOptionsEnd();
   gravity_ = Vec3(g[0], g[1], g[2]);
   PetscCall(contact_models().create(comm, contact, &contact_));
@@ -49,6 +53,19 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
   PetscCall(rolling_->set_from_options(comm));
   PetscCall(cohesion_->set_from_options(comm));
   PetscCall(read_walls(comm, materials_, &walls_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode DemSystem::sort_bodies() {
+  PetscFunctionBeginUser;
+  particles_.clear_ghosts();
+  const Bodies &b = particles_.bodies();
+  sort_members_.resize(particles_.owned_bodies());
+  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) sort_members_[i] = i;
+  // Cells of the largest body's reach: bodies of one cell are contact candidates of each other.
+  sort_grid_.build(b.position, sort_members_, 2.0 * particles_.max_bounding_radius() + skin());
+  PetscCall(particles_.reorder_bodies(sort_grid_.items));
+  next_sort_build_ = neighbors_.builds() + sort_interval_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -67,27 +84,29 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   const Spheres &s = particles_.spheres();
   NeighborList &nl = neighbors_;
   const std::size_t npairs = nl.first.size(), nwalls = nl.wall_sphere.size();
+  // Capacity for every candidate; the batch keeps its storage between steps.
   batch_.resize(npairs + nwalls);
   contact_point_.resize(npairs + nwalls);
   candidate_.resize(npairs + nwalls);
+  body_i_.resize(npairs + nwalls);
+  body_j_.resize(npairs + nwalls);
   // Infinite mass for frozen bodies: the other body sees a fixed obstacle.
   auto inverse_mass = [&](PetscInt body) { return (b.flags[body] & kFrozen) ? 0.0 : 1.0 / b.mass[body]; };
-  auto inverse_rolling = [&](PetscInt body, PetscReal r) {
-    return (b.flags[body] & kFrozen) ? 0.0 : 1.0 / (1.4 * b.mass[body] * r * r);
-  };
   std::size_t n = 0;
   for (std::size_t k = 0; k < npairs; ++k) {
     const PetscInt i = nl.first[k], j = nl.second[k];
     const Vec3 d = s.position[i] - s.position[j];
-    const PetscReal dist = d.norm(), ri = s.radius[i], rj = s.radius[j];
-    const PetscReal overlap = ri + rj - dist;
-    if (overlap <= 0) {
+    const PetscReal ri = s.radius[i], rj = s.radius[j], reach = ri + rj;
+    const PetscReal dist2 = d.squaredNorm();
+    if (dist2 >= reach * reach) {
       nl.pair_history[k] = ContactHistory{};
       continue;
     }
+    const PetscReal dist = std::sqrt(dist2), overlap = reach - dist;
     const PetscInt bi = s.body[i], bj = s.body[j];
     const Vec3 normal = d / dist;
     const Vec3 c = s.position[i] - (ri - 0.5 * overlap) * normal;
+    const PetscReal inv_i = inverse_mass(bi), inv_j = inverse_mass(bj);
     batch_.normal[n] = normal;
     batch_.overlap[n] = overlap;
     batch_.velocity[n] = b.velocity[bi] + b.angular_velocity[bi].cross(c - b.position[bi]) -
@@ -96,13 +115,18 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     batch_.omega_j[n] = b.angular_velocity[bj];
     batch_.radius_i[n] = ri;
     batch_.radius_j[n] = rj;
-    batch_.effective_radius[n] = ri * rj / (ri + rj);
-    batch_.effective_mass[n] = 1.0 / (inverse_mass(bi) + inverse_mass(bj));
-    batch_.rolling_inertia[n] = 1.0 / (inverse_rolling(bi, ri) + inverse_rolling(bj, rj));
+    batch_.effective_radius[n] = ri * rj / reach;
+    batch_.effective_mass[n] = 1.0 / (inv_i + inv_j);
+    // I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2))
+    batch_.rolling_inertia[n] = 1.4 * ri * ri * rj * rj / (inv_i * rj * rj + inv_j * ri * ri);
     batch_.pair[n] = &materials_.pair(s.material[i], s.material[j]);
     batch_.history[n] = nl.pair_history[k];
+    batch_.torque_i[n].setZero();
+    batch_.torque_j[n].setZero();
     contact_point_[n] = c;
     candidate_[n] = static_cast<PetscInt>(k);
+    body_i_[n] = bi;
+    body_j_[n] = bj;
     ++n;
   }
   const std::size_t n_sphere_contacts = n;
@@ -128,14 +152,17 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     batch_.rolling_inertia[n] = 1.4 * b.mass[bi] * s.radius[i] * s.radius[i];
     batch_.pair[n] = &materials_.pair(s.material[i], w.material());
     batch_.history[n] = nl.wall_history[k];
+    batch_.torque_i[n].setZero();
+    batch_.torque_j[n].setZero();
     contact_point_[n] = wc.point;
     candidate_[n] = static_cast<PetscInt>(k);
+    body_i_[n] = bi;
+    body_j_[n] = -1;
     ++n;
   }
   batch_.resize(n);
   contact_->compute(batch_, dt);
   cohesion_->compute(batch_);
-  for (std::size_t c = 0; c < n; ++c) batch_.torque_i[c].setZero(), batch_.torque_j[c].setZero();
   rolling_->compute(batch_, dt);
 
   stats_ = ContactStats{};
@@ -145,20 +172,16 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
     const Vec3 &f = batch_.force[c], &p = contact_point_[c];
     stats_.max_overlap = std::max(stats_.max_overlap, batch_.overlap[c]);
     stats_.max_normal_force = std::max(stats_.max_normal_force, batch_.normal_force[c]);
+    const PetscInt bi = body_i_[c];
+    b.force[bi] += f;
+    b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
     if (c < n_sphere_contacts) {
-      const PetscInt k = candidate_[c];
-      const PetscInt bi = s.body[nl.first[k]], bj = s.body[nl.second[k]];
-      b.force[bi] += f;
-      b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
+      const PetscInt bj = body_j_[c];
       b.force[bj] -= f;
       b.torque[bj] += (p - b.position[bj]).cross(-f) + batch_.torque_j[c];
-      nl.pair_history[k] = batch_.history[c];
+      nl.pair_history[candidate_[c]] = batch_.history[c];
     } else {
-      const PetscInt k = candidate_[c];
-      const PetscInt bi = s.body[nl.wall_sphere[k]];
-      b.force[bi] += f;
-      b.torque[bi] += (p - b.position[bi]).cross(f) + batch_.torque_i[c];
-      nl.wall_history[k] = batch_.history[c];
+      nl.wall_history[candidate_[c]] = batch_.history[c];
     }
   }
   forces_ready_ = true;
@@ -214,18 +237,18 @@ PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitIn
   }
   const PetscReal wall_speed = max_wall_speed();
   // MPI_MIN of (r, m, -v, room): one reduction per step, which also decides the rebuild.
-  std::vector<PetscReal> reduce(2 * nm + 2);
+  std::vector<PetscReal> &reduce = limit_reduce_;
+  reduce.resize(2 * nm + 2);
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
   std::copy(limit_mass_.begin(), limit_mass_.end(), reduce.begin() + nm);
   reduce[2 * nm] = -vmax;
   reduce[2 * nm + 1] = room;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 2, MPIU_REAL, MPI_MIN, comm_));
-  const std::vector<PetscReal> rmin(reduce.begin(), reduce.begin() + nm);
-  const std::vector<PetscReal> mmin(reduce.begin() + nm, reduce.begin() + 2 * nm);
+  const PetscReal *rmin = reduce.data(), *mmin = reduce.data() + nm;
   vmax = -reduce[2 * nm];
   *rebuild = reduce[2 * nm + 1] < 0;
   min_radius_ = PETSC_MAX_REAL;
-  for (PetscReal r : rmin) min_radius_ = std::min(min_radius_, r);
+  for (int a = 0; a < nm; ++a) min_radius_ = std::min(min_radius_, rmin[a]);
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
   auto consider = [&](int a, int c, PetscReal R, PetscReal m, PetscReal r_small) {
     const PetscReal tc = contact_->contact_time(materials_.pair(a, c), R, m, speed);
@@ -306,6 +329,11 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
+  // Re-sort when every list is rebuilt anyway (parallel: the global decision, so all ranks
+  // migrate and build their halo from scratch; one rank: this list is stale).
+  if (sort_interval_ > 0 && neighbors_.builds() >= next_sort_build_ &&
+      (after_drift_ ? rebuild : neighbors_.stale(particles_, walls_)))
+    PetscCall(sort_bodies());
   if (after_drift_) {
     PetscCall(after_drift_(rebuild));
     // The decision said no sphere could pass skin/2; should one have, the bound is wrong.
