@@ -14,7 +14,6 @@ Usage:
 Prints the largest deviation from the table (in units of the lid speed) for each line.
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -23,20 +22,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from talus_csv import read_columns  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(os.path.dirname(HERE), "tests", "verification", "data")
 
 
 def read_csv(path):
-    """{column: np.array} of a CSV with a header line; '#' lines are comments."""
-    if not os.path.exists(path):
-        sys.exit(f"missing {path}")
-    with open(path, newline="") as f:
-        rows = list(csv.reader(line for line in f if line.strip() and not line.startswith("#")))
-    names = [n.strip() for n in rows[0]]
-    values = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {n: values[:, i] for i, n in enumerate(names)}
+    """{column: np.array} of a CSV written by Talus or of a reference table."""
+    return {n: np.array(v) for n, v in read_columns(path).items()}
 
 
 def ascending(x, f):

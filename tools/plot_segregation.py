@@ -23,33 +23,18 @@ Several OUTPUT_DIRs (one per drag law) are drawn on the same axes, labelled by d
 Usage: /usr/bin/python3 tools/plot_segregation.py OUTPUT_DIR [OUTPUT_DIR ...] [-o PLOT_DIR]
 """
 import argparse
-import csv
 import json
 import math
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from talus_csv import read_columns  # noqa: E402
 
 
-def read_columns(path):
-    """A CSV as {name: [floats]}, skipping '#' comment lines."""
-    if not os.path.exists(path):
-        sys.exit(f"{path} is missing: is this the -output_dir of a couette_segregation run?")
-    with open(path, newline="") as f:
-        rows = list(csv.reader(line for line in f if line.strip() and not line.startswith("#")))
-    names = [n.strip() for n in rows[0]]
-    columns = {n: [] for n in names}
-    for row in rows[1:]:
-        for name, value in zip(names, row):
-            try:
-                columns[name].append(float(value))
-            except ValueError:
-                columns[name].append(math.nan)
-    return columns
+RUN_HINT = "is this the -output_dir of a couette_segregation run?"
 
 
 def read_summary(directory):
@@ -152,9 +137,9 @@ def main():
     runs = []
     for directory in args.dirs:
         runs.append((os.path.basename(os.path.normpath(directory)), {
-            "profile": read_columns(os.path.join(directory, "bed_profile.csv")),
-            "segregation": read_columns(os.path.join(directory, "segregation.csv")),
-            "tracked": read_columns(os.path.join(directory, "tracked_grains.csv")),
+            "profile": read_columns(os.path.join(directory, "bed_profile.csv"), RUN_HINT),
+            "segregation": read_columns(os.path.join(directory, "segregation.csv"), RUN_HINT),
+            "tracked": read_columns(os.path.join(directory, "tracked_grains.csv"), RUN_HINT),
             "summary": read_summary(directory),
         }))
     out = args.output or args.dirs[0]

@@ -11,7 +11,6 @@ Without COLUMN every column except step and t is drawn. Columns whose values spa
 three decades and are all positive get a logarithmic axis unless --linear is given.
 """
 import argparse
-import csv
 import math
 import sys
 
@@ -19,23 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_columns(path):
-    """The CSV as {name: [floats]}, skipping '#' comment lines; non-numbers become NaN."""
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(line for line in f if line.strip() and not line.startswith("#"))]
-    if not rows:
-        sys.exit(f"{path} is empty")
-    names = [n.strip() for n in rows[0]]
-    columns = {n: [] for n in names}
-    for row in rows[1:]:
-        for name, value in zip(names, row):
-            try:
-                columns[name].append(float(value))
-            except ValueError:
-                columns[name].append(math.nan)
-    return names, columns
+from talus_csv import read_columns  # noqa: E402
 
 
 def wants_log(values):
@@ -53,7 +36,8 @@ def main():
     parser.add_argument("--linear", action="store_true", help="never choose a log axis by itself")
     args = parser.parse_args()
 
-    names, data = read_columns(args.csv)
+    data = read_columns(args.csv)
+    names = list(data)
     if args.x not in data:
         sys.exit(f"{args.csv} has no column '{args.x}'; it has: {', '.join(names)}")
     chosen = args.columns or [n for n in names if n not in ("step", "t", args.x)]

@@ -13,29 +13,40 @@
 using namespace talus;
 using talus::test::Vec3;
 
-TEST(ParallelBalance, RangesFollowTheParticles) {
+namespace {
+// `count` spheres (shared evenly by the ranks) in the lowest fifth of the 4 m channel along x,
+// migrated to their owners, and the balance options every test here uses.
+void pack_channel_inlet(const parallel::Decomposition &dec, int count, unsigned seed,
+                        dem::ParticleStore *store, parallel::BalanceOptions *options) {
   PetscMPIInt rank, size;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  std::mt19937_64 rng(seed + rank);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < count / size; ++k) {
+    dem::NewBody b;
+    b.id = rank * 100000 + k;
+    b.diameter = 0.02;
+    b.density = 2650;
+    b.position = Vec3(0.8 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
+    ASSERT_EQ(store->add_body(b), 0);
+  }
+  ASSERT_EQ(parallel::migrate(dec, *store, nullptr, 0), 0);
+  options->axis = 0;
+  options->sphere_cost = 5.0;
+}
+}  // namespace
+
+TEST(ParallelBalance, RangesFollowTheParticles) {
+  PetscMPIInt size;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   parallel::Decomposition dec;
   ASSERT_EQ(dec.setup_box(PETSC_COMM_WORLD, Vec3::Zero(), Vec3(4.0, 0.5, 0.5), {false, false, false},
                           {std::vector<PetscInt>(size, 48 / size), {}, {}}, {48 / size * size, 6, 6}),
             0);
   dem::ParticleStore store;
-  std::mt19937_64 rng(5 + rank);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 1500 / size; ++k) {
-    dem::NewBody b;
-    b.id = rank * 100000 + k;
-    b.diameter = 0.02;
-    b.density = 2650;
-    b.position = Vec3(0.8 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
-    ASSERT_EQ(store.add_body(b), 0);
-  }
-  ASSERT_EQ(parallel::migrate(dec, store, nullptr, 0), 0);
   parallel::BalanceOptions options;
-  options.axis = 0;
-  options.sphere_cost = 5.0;
+  ASSERT_NO_FATAL_FAILURE(pack_channel_inlet(dec, 1500, 5, &store, &options));
   parallel::BalanceReport report;
   ASSERT_EQ(parallel::rebalance(dec, store, options, &report), 0);
   PetscInt total = 0;
@@ -66,8 +77,7 @@ TEST(ParallelBalance, RangesFollowTheParticles) {
 // balanced ranges to the grid, whose cell and face DMDAs are re-created with them (faces: the
 // last rank also owns the closing face), and the decomposition follows the new cell DMDA.
 TEST(ParallelBalance, FluidGridTakesTheBalancedRanges) {
-  PetscMPIInt rank, size;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  PetscMPIInt size;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   ASSERT_EQ(PetscOptionsInsertString(nullptr, "-domain_length 4,0.5,0.5 -grid_cells 48,6,6"), 0);
   grid::Grid grid;
@@ -77,20 +87,8 @@ TEST(ParallelBalance, FluidGridTakesTheBalancedRanges) {
   parallel::Decomposition dec;
   ASSERT_EQ(dec.setup_from_dmda(grid.cell_dm(), Vec3::Zero(), Vec3(4.0, 0.5, 0.5)), 0);
   dem::ParticleStore store;
-  std::mt19937_64 rng(11 + rank);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 1200 / size; ++k) {
-    dem::NewBody b;
-    b.id = rank * 100000 + k;
-    b.diameter = 0.02;
-    b.density = 2650;
-    b.position = Vec3(0.8 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
-    ASSERT_EQ(store.add_body(b), 0);
-  }
-  ASSERT_EQ(parallel::migrate(dec, store, nullptr, 0), 0);
   parallel::BalanceOptions options;
-  options.axis = 0;
-  options.sphere_cost = 5.0;
+  ASSERT_NO_FATAL_FAILURE(pack_channel_inlet(dec, 1200, 11, &store, &options));
   parallel::BalanceReport report;
   ASSERT_EQ(parallel::rebalance_grid(grid, dec, store, options, &report), 0);
   EXPECT_EQ(dec.dmda(), grid.cell_dm());
