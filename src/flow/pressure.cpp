@@ -60,6 +60,10 @@ PetscErrorCode set_multigrid(KSP ksp, PetscInt levels) {
   PetscCall(PCMGGetCoarseSolve(pc, &coarse));
   PetscCall(KSPGetPC(coarse, &coarse_pc));
   PetscCall(PCSetType(coarse_pc, PCREDUNDANT));
+  // With no side fixing the pressure the coarsest operator is singular too (constants), and
+  // its LU can meet a zero pivot (DIVERGED_PC_FAILED in a closed box): a shifted pivot keeps
+  // it a good preconditioner while CG works in the range (the null space is removed).
+  PetscCall(PCFactorSetShiftType(coarse_pc, MAT_SHIFT_NONZERO));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
