@@ -127,6 +127,12 @@ PetscErrorCode MomentumExchange::update_fluid_fraction(const SphereView &spheres
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode MomentumExchange::restore_fluid_fraction(Vec fluid_fraction) {
+  PetscFunctionBeginUser;
+  PetscCall(DMGlobalToLocal(layout_.dm, fluid_fraction, INSERT_VALUES, eps_local_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
                                               std::span<const Vec3> velocities, Vec velocity_local,
                                               Vec pressure_local, PetscReal fluid_density,

@@ -67,6 +67,9 @@ constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
 
 class CouetteSegregation final : public CoupledBox {
  public:
+  // Its profiles, tracked grains and deposition results are not in the checkpoint yet: the
+  // driver refuses -checkpoint_interval and -restart with a message.
+  bool supports_checkpoint() const override { return false; }
   PetscErrorCode progress(std::string *line) override {
     char text[96];
     PetscFunctionBeginUser;

@@ -380,6 +380,38 @@ PetscErrorCode CoupledBox::finish(PetscReal t) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::save_checkpoint(hdf5));
+  std::vector<PetscReal> counters{static_cast<PetscReal>(placed_),
+                                  static_cast<PetscReal>(eps_bodies_),
+                                  static_cast<PetscReal>(steps_)};
+  const std::vector<PetscReal> more = case_counters();
+  counters.insert(counters.end(), more.begin(), more.end());
+  PetscCall(parallel::save_dem(hdf5, dem_state(), counters));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
+  constexpr std::size_t own = 3;  // placed_, eps_bodies_, steps_
+  std::vector<PetscReal> counters;
+  PetscFunctionBeginUser;
+  PetscCall(FluidBox::load_checkpoint(hdf5));
+  PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
+                               &counters));
+  placed_ = static_cast<PetscInt>(counters[0]);
+  eps_bodies_ = static_cast<PetscInt>(counters[1]);
+  steps_ = static_cast<PetscInt>(counters[2]);
+  PetscCall(restore_case_counters(std::span<const PetscReal>(counters).subspan(own)));
+  // The fluid holds the last update's fluid fraction, eps^{n+1}: the coupling takes it back.
+  PetscCall(VecCopy(fluid_.fluid_fraction(), fluid_fraction_));
+  PetscCall(coupling_.restore_fluid_fraction(fluid_fraction_));
+  PetscReal eps_min;
+  PetscCall(VecMin(fluid_fraction_, nullptr, &eps_min));
+  phi_max_ = 1.0 - eps_min;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode CoupledBox::layer_mean_pressure(int axis, PetscInt k, PetscReal *p) const {
   flow::Box owned;
   flow::View a;

@@ -47,7 +47,9 @@ PetscErrorCode read_run_options(MPI_Comm comm, RunOptions *o) {
   PetscCall(opt::integer(PetscOptionsObject, "-progress_interval",
                          "Steps between progress lines", o->progress_interval,
                          &o->progress_interval, 1));
-  PetscCall(opt::integer(PetscOptionsObject, "-max_steps", "Stop after this many steps; 0 = no limit",
+  PetscCall(opt::integer(PetscOptionsObject, "-max_steps",
+                         "Stop after this many steps (with -checkpoint_interval, writing a "
+                         "checkpoint there); 0 = no limit",
                          o->max_steps, &o->max_steps, 0));
   PetscCall(opt::real(PetscOptionsObject, "-checkpoint_interval",
                       "Simulated time between checkpoints (s); 0 = only when SIGTERM or SIGUSR1 "
@@ -98,6 +100,12 @@ PetscErrorCode run(MPI_Comm comm) {
   PetscCall(read_run_options(comm, &o));
   PetscCall(io::make_directory(comm, o.ctx.output_dir));
   PetscCall(scenes().create(comm, o.scene, &scene));
+  // Before set-up, which may take long (a deposition).
+  PetscCheck(scene->supports_checkpoint() || (o.checkpoint_interval == 0 && o.restart_file.empty()),
+             comm, PETSC_ERR_USER_INPUT,
+             "Scene '%s' cannot write or read checkpoints yet: remove -checkpoint_interval and "
+             "-restart.",
+             o.scene.c_str());
   PetscCall(scene->setup(o.ctx));
   PetscCall(opt::check_unused_options(comm));
   PetscBool help = PETSC_FALSE;
@@ -107,11 +115,6 @@ PetscErrorCode run(MPI_Comm comm) {
     PetscCall(PetscLogStagePop());
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  PetscCheck(scene->supports_checkpoint() || (o.checkpoint_interval == 0 && o.restart_file.empty()),
-             comm, PETSC_ERR_USER_INPUT,
-             "Scene '%s' cannot write or read checkpoints yet: remove -checkpoint_interval and "
-             "-restart.",
-             o.scene.c_str());
   PetscCall(io::install_stop_signals());
   PetscMPIInt ranks;
   PetscCallMPI(MPI_Comm_size(comm, &ranks));
@@ -129,8 +132,12 @@ PetscErrorCode run(MPI_Comm comm) {
                           o.restart_file.c_str(), state.step, (double)state.t, state.ranks, ranks));
     state.ranks = ranks;
   }
-  PetscReal next_checkpoint =
-      o.checkpoint_interval > 0 ? state.t + o.checkpoint_interval : PETSC_MAX_REAL;
+  // Steps shorter than this fraction of t_final at the very end are merged into the last one.
+  // Checkpoints at the first step reaching each multiple of the interval, counted the same way
+  // in a restarted run as in the uninterrupted one.
+  const PetscReal t_tolerance = 1e-12 * o.ctx.t_final;
+  PetscReal next_checkpoint = o.checkpoint_interval > 0 ? o.checkpoint_interval : PETSC_MAX_REAL;
+  while (next_checkpoint <= state.t + t_tolerance) next_checkpoint += o.checkpoint_interval;
 
   StepLimit limit;
   PetscCall(scene->stable_step(&limit));
@@ -149,12 +156,11 @@ PetscErrorCode run(MPI_Comm comm) {
   PetscInt &step = state.step, &snapshot = state.snapshot;
   if (!restarting) PetscCall(scene->write_snapshot(snapshot++, t));
   bool warned_reduction = false;
+  PetscInt checkpoint_step = -1;  // the step of the last checkpoint written
   const double wall_start = MPI_Wtime();
   const PetscReal t_start = t;
   double wall_last = wall_start;
   std::vector<PetscReal> row, values;
-  // Steps shorter than this fraction of dt_max at the very end are merged into the last one.
-  const PetscReal t_tolerance = 1e-12 * o.ctx.t_final;
 
   while (t < o.ctx.t_final - t_tolerance && (o.max_steps == 0 || step < o.max_steps)) {
     PetscCall(scene->stable_step(&limit));
@@ -204,6 +210,7 @@ PetscErrorCode run(MPI_Comm comm) {
     }
     if (t >= next_checkpoint - t_tolerance) {
       PetscCall(save(comm, o, *scene, state));
+      checkpoint_step = step;
       while (next_checkpoint <= t + t_tolerance) next_checkpoint += o.checkpoint_interval;
     }
     if (step % o.progress_interval == 0) {
@@ -218,6 +225,9 @@ PetscErrorCode run(MPI_Comm comm) {
                             1e3 * per_step, format_duration(left).c_str()));
     }
   }
+  // A run cut short by -max_steps (a batch job's share) leaves a checkpoint to continue from.
+  if (o.max_steps > 0 && step >= o.max_steps && o.checkpoint_interval > 0 && checkpoint_step != step)
+    PetscCall(save(comm, o, *scene, state));
   if (o.output_interval == 0 || snapshot == 1) PetscCall(scene->write_snapshot(snapshot++, t));
   PetscCall(scene->finish(t));
   PetscCall(series.close());

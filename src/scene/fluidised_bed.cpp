@@ -144,6 +144,16 @@ class FluidisedBedScene final : public CoupledBox {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
+  // The running averages, for checkpoints.
+  std::vector<PetscReal> case_counters() const override {
+    return {static_cast<PetscReal>(samples_), sum_[0], sum_[1], sum_[2]};
+  }
+  PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override {
+    samples_ = static_cast<PetscInt>(c[0]);
+    for (int k = 0; k < 3; ++k) sum_[k] = c[1 + k];
+    return PETSC_SUCCESS;
+  }
+
  private:
   PetscInt floor_ = 2, probe_ = 0, samples_ = 0;
   PetscReal average_from_ = 0.0, diameter_ = 0.0, density_ = 0.0;

@@ -36,10 +36,10 @@
 // shifted by L, also on one rank). Insertion: every rank draws the same bodies and keeps those
 // it owns. Snapshots, CSV files and checkpoints are collective. The time series adds the
 // total momentum; the progress line adds ghosts and halo rebuilds.
-// Checkpoint: the particles with their contact history (particle_checkpoint.hpp) and the
-// insertion's random state and counters, the removal counters and transport interval
-// (transport.csv continues); written right after a halo rebuild so that a restart on the same
-// rank count continues bit for bit.
+// Checkpoint: the DEM state (parallel/dem_checkpoint.hpp: the particles with their contact
+// history, the insertion's random state and counters, the removal counters and transport
+// interval, so transport.csv continues); written right after a halo rebuild so that a restart on
+// the same rank count continues bit for bit.
 // Case: cases/pour/pour.opts. Tests: tests/cases/pour.cmake with tests/verification/pour_check.cpp;
 // parallel: tests/cases/parallel.cmake with tests/verification/parallel_pour_check.cpp.
 // Benchmark: tests/benchmarks/pour_benchmark.py, tests/benchmarks/parallel_pour_benchmark.py.
@@ -58,7 +58,7 @@
 #include "talus/io/csv.hpp"
 #include "talus/parallel/balance.hpp"
 #include "talus/parallel/dem_exchange.hpp"
-#include "talus/parallel/particle_checkpoint.hpp"
+#include "talus/parallel/dem_checkpoint.hpp"
 #include "talus/scene/dem_step_limit.hpp"
 #include "talus/scene/scene.hpp"
 
@@ -237,39 +237,16 @@ class PourScene final : public Scene {
   bool supports_checkpoint() const override { return true; }
   std::string checkpoint_signature() const override {
     char text[160];
-    std::snprintf(text, sizeof text, "pour width=%.17g height=%.17g periodic_x=%d",
+    std::snprintf(text, sizeof text, "pour width=%.17g height=%.17g periodic_x=%d ",
                   (double)width_, (double)height_, (int)periodic_x_);
-    return text;
+    return text + parallel::grading_signature(insertion_);
   }
   PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
-    PetscFunctionBeginUser;
-    // After a migration and halo rebuild every body is on its owner in a canonical order,
-    // the state a restarted run re-creates (load_checkpoint); so continuing is bit-identical.
-    PetscCall(parallel::initial_rebuild(dem_, exchange_, -1));
-    parallel::ParticleExtras extras;
-    PetscCall(checkpoint_extras(&extras));
-    PetscCall(parallel::save_particles(hdf5, dem_.particles(), &dem_.contact_history(), extras));
-    PetscFunctionReturn(PETSC_SUCCESS);
+    return parallel::save_dem(hdf5, dem_state(), {});
   }
   PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
-    auto &particles = dem_.particles();
-    PetscFunctionBeginUser;
-    // Set-up made the initial bodies: the checkpoint replaces them.
-    particles.clear_ghosts();
-    std::vector<PetscInt> all(particles.owned_bodies());
-    std::iota(all.begin(), all.end(), PetscInt(0));
-    const std::vector<std::int64_t> ids(particles.bodies().id.begin(),
-                                        particles.bodies().id.begin() + particles.owned_bodies());
-    PetscCall(dem_.contact_history().erase(ids));
-    PetscCall(particles.remove_bodies(all));
-    parallel::ParticleExtras saved;
-    bool same_layout = false;
-    PetscCall(parallel::load_particles(hdf5, decomposition_, particles, &dem_.contact_history(), &saved,
-                                       &same_layout));
-    PetscCall(restore_extras(saved, same_layout));
-    PetscCall(parallel::initial_rebuild(dem_, exchange_, -1));
-    dem_.forces_restored();
-    PetscFunctionReturn(PETSC_SUCCESS);
+    std::vector<PetscReal> none;
+    return parallel::load_dem(hdf5, decomposition_, dem_state(), 0, &none);
   }
 
   PetscErrorCode finish(PetscReal t) override {
@@ -376,43 +353,7 @@ class PourScene final : public Scene {
     ++counted_steps_;
   }
 
-  // Checkpointed besides the bodies: per rank, the removal's share of the current transport
-  // interval (2 words per size class) followed by the insertion's random state (text, the
-  // same on every rank); global, the insertion counters then the removal counters.
-  PetscErrorCode checkpoint_extras(parallel::ParticleExtras *e) const {
-    std::vector<PetscReal> removal;
-    PetscFunctionBeginUser;
-    const std::vector<PetscReal> share = removal_.rank_state();
-    const std::string state = insertion_.random_state();
-    e->rank_state.resize(share.size() * sizeof(PetscReal) + state.size());
-    std::memcpy(e->rank_state.data(), share.data(), share.size() * sizeof(PetscReal));
-    std::memcpy(e->rank_state.data() + share.size() * sizeof(PetscReal), state.data(), state.size());
-    e->counters = insertion_.counters();
-    PetscCall(removal_.counters(&removal));
-    e->counters.insert(e->counters.end(), removal.begin(), removal.end());
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-  PetscErrorCode restore_extras(const parallel::ParticleExtras &saved, bool same_layout) {
-    PetscFunctionBeginUser;
-    const std::size_t share_words = removal_.rank_state().size(), share_bytes = share_words * sizeof(PetscReal);
-    const std::size_t removal_words = removal_.counter_words();
-    const std::size_t words = insertion_.counters().size() + removal_words;
-    PetscCheck(saved.rank_state.size() >= share_bytes && saved.counters.size() == words, ctx_.comm,
-               PETSC_ERR_FILE_UNEXPECTED,
-               "The checkpoint holds %zu insertion and removal counters, but this run with %zu size "
-               "classes needs %zu (a checkpoint of other options, or written before the removal "
-               "counters were saved); restart with the options of the checkpointed run.",
-               saved.counters.size(), insertion_.sizes().size(), words);
-    std::vector<PetscReal> share(share_words);
-    std::memcpy(share.data(), saved.rank_state.data(), share_bytes);
-    const std::span<const PetscReal> counters(saved.counters);
-    PetscCall(insertion_.restore(std::string(reinterpret_cast<const char *>(saved.rank_state.data()) + share_bytes,
-                                             saved.rank_state.size() - share_bytes),
-                                 counters.first(counters.size() - removal_words)));
-    PetscCall(removal_.restore(counters.last(removal_words),
-                               same_layout ? std::span<const PetscReal>(share) : std::span<const PetscReal>()));
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
+  parallel::DemState dem_state() { return {dem_, exchange_, insertion_, removal_}; }
   // Whether an owned body is inside an outlet (the removal then needs the ghosts cleared).
   bool any_in_outlet() const {
     const auto &b = dem_.particles().bodies();

@@ -52,4 +52,19 @@ inline std::map<std::string, std::vector<double>> read_csv(const std::string &pa
   return columns;
 }
 
+// The time series of a run directory, keeping only the rows of the last run: a restarted run
+// appends its rows to the time series it finds, so a directory written by restarts only
+// (another rank count, or a test run again) holds earlier runs too; their rows end where the
+// step stops increasing.
+inline std::map<std::string, std::vector<double>> read_last_series(const std::string &dir) {
+  auto t = read_csv(dir + "/time_series.csv");
+  const auto &step = t.at("step");
+  std::size_t first = 0;
+  for (std::size_t k = 1; k < step.size(); ++k)
+    if (step[k] <= step[k - 1]) first = k;
+  if (first > 0)
+    for (auto &[name, column] : t) column.erase(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(first));
+  return t;
+}
+
 }  // namespace talus::test

@@ -33,20 +33,6 @@ std::string reference_dir() {
   return d ? d : "";
 }
 
-// A restarted run appends its rows to the time series it finds, so a directory written by
-// restarts only (another rank count) holds every earlier run too: keep the rows of the last
-// run, those after the last place where the step does not increase.
-Table series(const std::string &dir) {
-  Table t = talus::test::read_csv(dir + "/time_series.csv");
-  const auto &step = t.at("step");
-  std::size_t first = 0;
-  for (std::size_t k = 1; k < step.size(); ++k)
-    if (step[k] <= step[k - 1]) first = k;
-  if (first > 0)
-    for (auto &[name, column] : t) column.erase(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(first));
-  return t;
-}
-
 // Largest relative difference of momentum and kinetic energy over the rows of `run` whose
 // step is in [first, last], matched to the reference rows by step.
 double largest_difference(const Table &run, const Table &ref, double first, double last) {
@@ -76,7 +62,8 @@ std::vector<double> dataset(const std::string &file, const std::string &name) {
 }  // namespace
 
 TEST(ParallelPourCheck, MatchesOneRank) {
-  const Table run = series(talus::test::case_output_dir()), ref = series(reference_dir());
+  const Table run = talus::test::read_last_series(talus::test::case_output_dir()),
+              ref = talus::test::read_last_series(reference_dir());
   const char *steps_env = std::getenv("TALUS_COMPARE_STEPS");
   const double steps = steps_env ? std::atof(steps_env) : 300;
   ASSERT_EQ(run.at("step").size(), ref.at("step").size());
@@ -119,7 +106,8 @@ TEST(ParallelPourCheck, RestartIsBitIdentical) {
 }
 
 TEST(ParallelPourCheck, RestartOnOtherRanks) {
-  const Table run = series(talus::test::case_output_dir()), ref = series(reference_dir());
+  const Table run = talus::test::read_last_series(talus::test::case_output_dir()),
+              ref = talus::test::read_last_series(reference_dir());
   const auto &step = run.at("step");
   ASSERT_FALSE(step.empty());
   for (std::size_t k = 0; k < step.size(); ++k)

@@ -113,6 +113,10 @@ class MomentumExchange {
 
   // Step 1: fluid fraction into `fluid_fraction` (global, layout.dm) and its local copy.
   PetscErrorCode update_fluid_fraction(const SphereView &spheres, Vec fluid_fraction);
+  // Restart: takes a checkpointed fluid fraction (the last update's) as its local copy instead
+  // of depositing the spheres again, whose order the checkpoint changed: so the next sampling
+  // is bit-identical to the uninterrupted run's.
+  PetscErrorCode restore_fluid_fraction(Vec fluid_fraction);
   // Step 2. `velocity_local` (dof 3, vector_dm) and `pressure_local` (layout.dm) are ghosted
   // local vectors with up-to-date ghosts; `velocities` the spheres' current velocities.
   PetscErrorCode sample_fluid(const SphereView &spheres, std::span<const Vec3> velocities,

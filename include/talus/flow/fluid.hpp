@@ -81,10 +81,22 @@
 // A non-finite velocity or pressure after a step stops the run naming the step, the field and
 // the place (tests/cases/flow.cmake: bad_input.flow_nan_stops_run).
 // Volume averaging and exchange: tests/mpi/flow_porous_test.cpp.
+// Checkpoint (save_checkpoint/load_checkpoint, group /flow of the run's HDF5 checkpoint,
+// include/talus/io/checkpoint.hpp): everything the next step reads, so that a continued run is
+// bit-identical on the same rank count: u, v, w; the pressure (the Poisson solve's first guess);
+// the AB2 right-hand sides of the last step; eps^{n+1} and eps^n; density, viscosity, eddy and
+// effective viscosity; the exchange source and coefficient; the step count, the last step (AB2's
+// w = dt / dt_prev) and the diagnostics the step limit reads. Fields are stored in PETSc's
+// natural order, so a checkpoint continues on any rank count. Matrices and preconditioners are
+// rebuilt from these fields. Covered by tests/cases/restart.cmake.
 #pragma once
+#include <petscviewer.h>
+
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "talus/flow/advection.hpp"
 #include "talus/flow/pressure.hpp"
@@ -124,6 +136,13 @@ class Fluid {
   // grid.cell_dm()); the momentum equation gets S + K (u^n - u^{n+1}) per unit volume (above).
   // Either may be nullptr: zero. Default: none.
   PetscErrorCode set_momentum_exchange(Vec source, Vec coefficient);
+
+  // Collective: writes (reads) the state above into (from) group /flow of the open viewer. A
+  // checkpoint without /flow, or of another grid, is refused with a message.
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) const;
+  PetscErrorCode load_checkpoint(PetscViewer hdf5);
+  // Identifies the grid a checkpoint's fields belong to (cells, box, periodic axes).
+  std::string checkpoint_signature() const;
 
   const grid::Grid &grid() const { return *grid_; }
   const grid::Velocity &velocity() const { return u_; }  // global, one Vec per face DMDA
@@ -167,6 +186,8 @@ class Fluid {
   PetscErrorCode restore_face_coefficients(FaceCoefficients *f);
   PetscErrorCode update_diagnostics(PetscReal dt);
   PetscErrorCode check_finite() const;
+  // The checkpointed fields with their dataset names, in the order they are stored.
+  std::vector<std::pair<std::string, Vec>> checkpoint_fields() const;
   PetscErrorCode get_stencil(const grid::Velocity &local, const grid::Velocity &out,
                              MomentumStencil *s) const;
   PetscErrorCode restore_stencil(const grid::Velocity &local, const grid::Velocity &out,

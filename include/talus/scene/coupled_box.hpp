@@ -38,7 +38,11 @@
 // fluid_force_x/y/z (every fluid force on all particles, drag and buoyancy, step mean, N), then
 // the case's columns. Progress: CFL, Poisson iterations, bodies, sub-steps. Snapshots:
 // fields.xmf (FluidBox), coupling.xmf (fluid_fraction, momentum_source, drag_coefficient),
-// spheres.xmf and bodies.xmf. Checkpoints: not yet (the fluid part writes none). Log stages
+// spheres.xmf and bodies.xmf. Checkpoints: the fluid (FluidBox, /flow), the DEM state
+// (parallel/dem_checkpoint.hpp, /dem) with the box's counters (bodies placed, the body count of
+// the last fluid-fraction update, steps) and the case's (case_counters); on restart the
+// coupling's fluid fraction is the checkpointed eps^{n+1}, so a continued run on the same rank
+// count is bit-identical (tests/cases/restart.cmake). Log stages
 // Fluid, DEM, Coupling around the parts of a step.
 //
 // How a scene derives from it (src/scene/<name>.cpp, one line in scene_list.def):
@@ -53,11 +57,15 @@
 //     std::vector<std::string> case_columns() const override;     // extra time-series
 //     PetscErrorCode case_values(std::vector<PetscReal> *values) override;  // columns
 //     PetscErrorCode finish_case(PetscReal t) override;  // profiles, CSV, RESULT line
+//     std::vector<PetscReal> case_counters() const override;  // state kept between steps
+//     PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override;  // (sums
+//         // of averages...), the same on every rank, for checkpoints
 //   };
 // Every hook has a do-nothing default. Cases: settling (src/scene/settling.cpp), packed_bed,
 // fluidised_bed.
 // Covered by tests/cases/coupling.cmake (the verification cases).
 #pragma once
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +75,7 @@
 #include "talus/dem/removal.hpp"
 #include "talus/dem/system.hpp"
 #include "talus/parallel/decomposition.hpp"
+#include "talus/parallel/dem_checkpoint.hpp"
 #include "talus/parallel/dem_exchange.hpp"
 #include "talus/scene/fluid_box.hpp"
 
@@ -82,6 +91,11 @@ class CoupledBox : public FluidBox {
   PetscErrorCode progress(std::string *line) override;
   PetscErrorCode write_snapshot(PetscInt index, PetscReal t) override;
   PetscErrorCode finish(PetscReal t) override;
+  std::string checkpoint_signature() const override {
+    return FluidBox::checkpoint_signature() + " " + parallel::grading_signature(insertion_);
+  }
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) override;
+  PetscErrorCode load_checkpoint(PetscViewer hdf5) override;
 
  protected:
   // The case's hooks (see above).
@@ -92,6 +106,8 @@ class CoupledBox : public FluidBox {
     values->clear();
     return PETSC_SUCCESS;
   }
+  virtual std::vector<PetscReal> case_counters() const { return {}; }
+  virtual PetscErrorCode restore_case_counters(std::span<const PetscReal>) { return PETSC_SUCCESS; }
 
   // Helpers for cases.
   PetscMPIInt rank() const { return decomposition_.rank(); }
@@ -130,6 +146,7 @@ class CoupledBox : public FluidBox {
   PetscErrorCode check_single_spheres() const;
   PetscErrorCode update_fluid_fraction();
   PetscErrorCode max_particle_speed(PetscReal *speed) const;
+  parallel::DemState dem_state() { return {dem_, dem_exchange_, insertion_, removal_}; }
 
   Vec velocity_local_ = nullptr, pressure_local_ = nullptr;  // ghosted copies for sampling
   io::FieldWriter coupling_writer_;

@@ -8,6 +8,8 @@
 // kinetic_energy (J), speed_max (largest face velocity, m/s).
 // Snapshots (XDMF + HDF5, <output_dir>/fields.xmf): pressure, cell-centred velocity,
 // eddy_viscosity, and density and viscosity when they vary in space.
+// Checkpoints: the fluid's state (Fluid::save_checkpoint, group /flow); the cases keep no other
+// state between steps. The signature is the grid's (Fluid::checkpoint_signature).
 #pragma once
 #include <vector>
 
@@ -29,6 +31,10 @@ class FluidBox : public Scene {
   PetscErrorCode progress(std::string *line) override;
   PetscErrorCode write_snapshot(PetscInt index, PetscReal t) override;
   PetscErrorCode finish(PetscReal t) override;
+  bool supports_checkpoint() const override { return true; }
+  std::string checkpoint_signature() const override { return fluid_.checkpoint_signature(); }
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) override { return fluid_.save_checkpoint(hdf5); }
+  PetscErrorCode load_checkpoint(PetscViewer hdf5) override { return fluid_.load_checkpoint(hdf5); }
 
  protected:
   // Reads the case's own options and sets the initial fields (rest by default).

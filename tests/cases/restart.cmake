@@ -1,0 +1,88 @@
+# Checkpoint and restart of the flow and coupled scenes (issue 4; src/flow/fluid_checkpoint.cpp,
+# src/parallel/dem_checkpoint.cpp, src/scene/coupled_box.cpp). For each scene: a run to T that
+# writes a checkpoint at step N, a run stopped at step N (-max_steps leaves a checkpoint there)
+# continued with -restart on the same rank count (bit-identical: RestartCheck.BitIdentical) and
+# on another (RestartCheck.OtherRanks), and refusals. Checks: tests/verification/restart_check.cpp.
+# Uses talus_parallel_run / talus_parallel_check of parallel.cmake (the case lists are included
+# in sorted order). Each run takes a few seconds.
+set(TALUS_DIR ${CMAKE_SOURCE_DIR})
+set(_cpl ${TALUS_DIR}/cases/verification)
+# Flow only, adaptive steps (the AB2 weights change every step): the Taylor-Green vortex on
+# 24 x 24 cells, 16 steps, checkpoint after step 8 (t = 0.53 s).
+set(_restart_flow -options_file ${TALUS_DIR}/cases/taylor-green/taylor-green.opts -grid_cells 24,24,1
+    -progress_interval 100000 -checkpoint_interval 0.5)
+# Flow with implicit viscosity (the viscous solves start from the checkpointed u): the cavity,
+# 24 x 24 cells, 60 steps of 0.01 s, checkpoint at step 30.
+set(_restart_cavity -options_file ${TALUS_DIR}/cases/cavity/cavity.opts -grid_cells 24,24,1
+    -domain_length 1,1,0.0416666666667 -flow_viscous implicit -t_final 0.6 -checkpoint_interval 0.3
+    -progress_interval 100000)
+# Coupled: 200 spheres poured into the liquid-fluidised bed (insertion, migration, drag,
+# smoothing, the running averages of the scene), 20 fluid steps of 2 ms, checkpoint at step 10.
+set(_restart_bed -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts -dem_insert_count 200
+    -t_final 0.04 -dt 2e-3 -checkpoint_interval 0.02 -fluidised_bed_average_from 0
+    -progress_interval 100000)
+
+# Coupled, smooth: liquid through the fixed bed of frozen spheres (constant fluid fraction from the
+# checkpoint, drag exchange), 20 fluid steps of 5 ms, checkpoint at step 10.
+set(_restart_packed -options_file ${_cpl}/packed-bed/packed_bed.opts -t_final 0.1 -dt 5e-3
+    -checkpoint_interval 0.05 -progress_interval 100000)
+
+# talus_restart_cases(NAME n ARGS args... STEPS N NP ranks... OTHER from:to... [TOLERANCE r])
+function(talus_restart_cases)
+  cmake_parse_arguments(T "" "NAME;STEPS;TOLERANCE" "ARGS;NP;OTHER" ${ARGN})
+  if(NOT T_TOLERANCE)
+    set(T_TOLERANCE 1e-8)
+  endif()
+  foreach(np IN LISTS T_NP)
+    set(out ${TALUS_TEST_OUTPUT}/restart_${T_NAME}.np${np})
+    talus_parallel_run(NAME restart_${T_NAME}_full.np${np} NP ${np} OUT ${out}/full ARGS ${T_ARGS})
+    talus_parallel_run(NAME restart_${T_NAME}_half.np${np} NP ${np} OUT ${out}/split
+                       ARGS ${T_ARGS} -max_steps ${T_STEPS} -checkpoint_file ${out}/half.h5)
+    talus_parallel_run(NAME restart_${T_NAME}_continue.np${np} NP ${np} OUT ${out}/split
+                       REQUIRES restart_${T_NAME}_half.np${np} ARGS ${T_ARGS} -restart ${out}/half.h5)
+    talus_parallel_check(NAME restart_${T_NAME}.np${np} FILTER RestartCheck.BitIdentical
+                         OUT ${out}/split REFERENCE ${out}/full
+                         REQUIRES restart_${T_NAME}_full.np${np} restart_${T_NAME}_continue.np${np})
+  endforeach()
+  foreach(pair IN LISTS T_OTHER)
+    string(REPLACE ":" ";" pair ${pair})
+    list(GET pair 0 from)
+    list(GET pair 1 to)
+    set(out ${TALUS_TEST_OUTPUT}/restart_${T_NAME}.np${from})
+    talus_parallel_run(NAME restart_${T_NAME}_other.np${from}to${to} NP ${to} OUT ${out}/other.np${to}
+                       REQUIRES restart_${T_NAME}_half.np${from} ARGS ${T_ARGS} -restart ${out}/half.h5)
+    talus_parallel_check(NAME restart_${T_NAME}_other.np${from}to${to} FILTER RestartCheck.OtherRanks
+                         OUT ${out}/other.np${to} REFERENCE ${out}/full
+                         REQUIRES restart_${T_NAME}_full.np${from} restart_${T_NAME}_other.np${from}to${to}
+                         ENV TALUS_RESTART_TOLERANCE=${T_TOLERANCE})
+  endforeach()
+endfunction()
+
+talus_restart_cases(NAME taylor_green ARGS ${_restart_flow} STEPS 8 NP 1 2 OTHER 2:1 1:3)
+talus_restart_cases(NAME cavity_implicit ARGS ${_restart_cavity} STEPS 30 NP 2 OTHER 2:1)
+# Uninterrupted runs on 1 and 2 ranks differ by up to 3.6e-6 in the fluid force (at their second
+# step, then 1e-12), so the run continued on another rank count is held to 1e-5.
+talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 1e-5)
+# The pour is chaotic: uninterrupted runs on 1 and 2 ranks already differ by up to 4e-4 in the
+# fluid kinetic energy (1e-3 in the fluid force) over steps 11-20, so the run continued on another
+# rank count is held to that scatter; the body count to the last body.
+talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 TOLERANCE 3e-3)
+
+# Refusals: a checkpoint of another scene, of another grid, of a run without particles given to
+# a coupled scene; a scene that cannot checkpoint says so at start-up.
+set(_bed_half ${TALUS_TEST_OUTPUT}/restart_fluidised_bed.np2/half.h5)
+set(_flow_half ${TALUS_TEST_OUTPUT}/restart_taylor_green.np2/half.h5)
+talus_add_failure_test(NAME restart_flow_from_coupled NP 2 ARGS ${_restart_flow} -restart ${_bed_half}
+                       MESSAGE "was written by scene 'fluidised_bed', but this run is scene 'taylor_green'")
+talus_add_failure_test(NAME restart_flow_other_grid NP 2
+                       ARGS ${_restart_flow} -grid_cells 16,16,1 -restart ${_flow_half}
+                       MESSAGE "belongs to another configuration of scene 'taylor_green'")
+talus_add_failure_test(NAME restart_bed_other_spheres NP 2
+                       ARGS ${_restart_bed} -dem_size_diameters 1.2e-3 -restart ${_bed_half}
+                       MESSAGE "belongs to another configuration of scene 'fluidised_bed' .*grading 0.0011999")
+set_tests_properties(bad_input.restart_flow_from_coupled bad_input.restart_bed_other_spheres
+                     PROPERTIES FIXTURES_REQUIRED restart_fluidised_bed_half.np2)
+set_tests_properties(bad_input.restart_flow_other_grid PROPERTIES FIXTURES_REQUIRED restart_taylor_green_half.np2)
+talus_add_failure_test(NAME restart_couette_refused
+                       ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/small.opts -checkpoint_interval 1
+                       MESSAGE "Scene 'couette_segregation' cannot write or read checkpoints yet")
