@@ -14,7 +14,7 @@ inline bool isotropic(const Vec3 &I) { return I.x() == I.y() && I.y() == I.z(); 
 // step turns a sphere by a small angle, where the series of cos and sin(x)/x of the half
 // angle x are exact to rounding (the first omitted terms are below 1e-20 for x < 0.01), so
 // the common case needs no sincos.
-Quat rotation_by(const Vec3 &angle) {
+[[gnu::always_inline]] inline Quat rotation_by(const Vec3 &angle) {
   const PetscReal x2 = 0.25 * angle.squaredNorm();
   if (x2 >= 1e-4) {
     const PetscReal a = std::sqrt(4.0 * x2);
@@ -28,24 +28,36 @@ Quat rotation_by(const Vec3 &angle) {
   return Quat(c, v.x(), v.y(), v.z());
 }
 
-}  // namespace
+// Raw column pointers of the fields the integrator loops touch. Eigen's SSE stores may alias
+// anything, so through the vectors themselves every store would make the compiler reload the
+// data pointer of every column (some ten instructions a body and half-kick).
+struct BodyRows {
+  explicit BodyRows(Bodies &b)
+      : flags(b.flags.data()), mass(b.mass.data()), moments(b.principal_moments.data()),
+        force(b.force.data()), torque(b.torque.data()), position(b.position.data()),
+        velocity(b.velocity.data()), orientation(b.orientation.data()),
+        angular_momentum(b.angular_momentum.data()), angular_velocity(b.angular_velocity.data()) {}
+  const std::uint8_t *flags;
+  const PetscReal *mass;
+  const Vec3 *moments, *force, *torque;
+  Vec3 *position, *velocity;
+  Quat *orientation;
+  Vec3 *angular_momentum, *angular_velocity;
+};
 
-Vec3 angular_velocity_of(const Quat &q, const Vec3 &L, const Vec3 &I) {
-  if (isotropic(I)) return L / I.x();  // spheres: no frame change needed
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return R * (R.transpose() * L).cwiseQuotient(I);
+// The drift of an isotropic body: one rotation about omega = L / I by |omega| dt, where
+// `dt_over_I` = dt / I. Always inlined: it is the whole rotational drift of a sphere.
+[[gnu::always_inline]] inline void rotate_isotropic(Quat *q, const Vec3 &L, PetscReal dt_over_I) {
+  const Vec3 angle = L * dt_over_I;
+  if (angle.squaredNorm() > 0) {
+    Quat r = rotation_by(angle) * *q;
+    r.coeffs() *= 1.0 / r.norm();  // normalized() would divide four times
+    *q = r;
+  }
 }
 
-void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
-  if (isotropic(I)) {  // isotropic: one rotation about omega = L / I
-    const Vec3 angle = L * (dt / I.x());
-    if (angle.squaredNorm() > 0) {
-      Quat r = rotation_by(angle) * *q;
-      r.coeffs() *= 1.0 / r.norm();  // normalized() would divide four times
-      *q = r;
-    }
-    return;
-  }
+// The splitting drift of an anisotropic body (Dullweber, Reich & Leimkuhler 1997).
+void rotate_anisotropic(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
   Vec3 Lb = q->conjugate() * L;  // body-frame angular momentum
   Quat r = *q;
   // Rotating the body by theta about its axis k turns the body-frame components of the fixed
@@ -64,39 +76,62 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
   *q = r.normalized();
 }
 
-namespace {
 // Always inlined: called per body in both half-kicks; the call cost as much as the kick.
-[[gnu::always_inline]] inline void kick_angular(Bodies &b, PetscInt i, PetscReal h) {
-  b.angular_momentum[i] += h * b.torque[i];
-  const Vec3 &I = b.principal_moments[i];
-  b.angular_velocity[i] = isotropic(I) ? Vec3(b.angular_momentum[i] * (1.0 / I.x()))
-                                       : angular_velocity_of(b.orientation[i], b.angular_momentum[i], I);
+[[gnu::always_inline]] inline void kick_angular(const BodyRows &b, PetscInt i, PetscReal h) {
+  const Vec3 L = b.angular_momentum[i] + h * b.torque[i];
+  b.angular_momentum[i] = L;
+  const Vec3 &I = b.moments[i];
+  if (isotropic(I))
+    b.angular_velocity[i] = L * (1.0 / I.x());
+  else
+    b.angular_velocity[i] = angular_velocity_of(b.orientation[i], L, I);
 }
+
 }  // namespace
 
-void kick(Bodies &b, PetscInt owned, PetscReal h, const Vec3 &gravity) {
+Vec3 angular_velocity_of(const Quat &q, const Vec3 &L, const Vec3 &I) {
+  if (isotropic(I)) return L / I.x();  // spheres: no frame change needed
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  return R * (R.transpose() * L).cwiseQuotient(I);
+}
+
+void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
+  if (isotropic(I))
+    rotate_isotropic(q, L, dt / I.x());
+  else
+    rotate_anisotropic(q, L, I, dt);
+}
+
+void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity) {
+  const BodyRows b(bodies);
+  const Vec3 g = gravity;  // a copy: the stores may alias the caller's vector
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
     // Exactly h (F/m + g): a coupling kick hook doing the same is bit-identical (tested).
-    b.velocity[i] += h * (b.force[i] / b.mass[i] + gravity);
+    b.velocity[i] += h * (b.force[i] / b.mass[i] + g);
     kick_angular(b, i, h);
   }
 }
 
-void kick_rotation(Bodies &b, PetscInt owned, PetscReal h) {
+void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h) {
+  const BodyRows b(bodies);
   for (PetscInt i = 0; i < owned; ++i)
     if (!(b.flags[i] & kFrozen)) kick_angular(b, i, h);
 }
 
-void drift(Bodies &b, PetscInt owned, PetscReal dt) {
+void drift(Bodies &bodies, PetscInt owned, PetscReal dt) {
+  const BodyRows b(bodies);
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
     b.position[i] += dt * b.velocity[i];
-    free_rotation(&b.orientation[i], b.angular_momentum[i], b.principal_moments[i], dt);
+    const Vec3 &I = b.moments[i];
     // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
-    if (!isotropic(b.principal_moments[i]))
-      b.angular_velocity[i] =
-          angular_velocity_of(b.orientation[i], b.angular_momentum[i], b.principal_moments[i]);
+    if (isotropic(I)) {
+      rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt / I.x());
+      continue;
+    }
+    rotate_anisotropic(&b.orientation[i], b.angular_momentum[i], I, dt);
+    b.angular_velocity[i] = angular_velocity_of(b.orientation[i], b.angular_momentum[i], I);
   }
 }
 

@@ -136,10 +136,16 @@ void ParticleStore::rebuild_owned_spheres() {
 }
 
 void ParticleStore::update_owned_spheres() {
+  // Raw columns for the fast path: through the vectors, each (SSE, may-alias) store would
+  // reload the columns' data pointers.
+  const PetscInt *first_sphere = bodies_.first_sphere.data();
+  const std::int32_t *count = bodies_.sphere_count.data();
+  const Vec3 *body_position = bodies_.position.data();
+  Vec3 *sphere_position = spheres_.position.data();
   for (PetscInt b = 0; b < owned_bodies_; ++b) {
-    const PetscInt first = bodies_.first_sphere[b];
-    if (bodies_.sphere_count[b] == 1) {  // fast path: the sphere sits at the centre of mass
-      spheres_.position[first] = bodies_.position[b];
+    const PetscInt first = first_sphere[b];
+    if (count[b] == 1) {  // fast path: the sphere sits at the centre of mass
+      sphere_position[first] = body_position[b];
       continue;
     }
     const BodyTemplate &t = templates_[bodies_.template_index[b]];

@@ -17,7 +17,8 @@
 // fraction, all bodies over L^2 (z_max + d/2).
 // Output: pour.csv in -output_dir, one row: count, width, zmax, n_core, phi_core, phi_bed,
 // spheres, steps, seconds, sphere_steps_per_s, settle_steps, settle_seconds,
-// settled_sphere_steps_per_s, neighbor_builds (halo rebuilds, each with a neighbour-list build),
+// settled_sphere_steps_per_s, neighbor_builds (neighbour-list builds, most of any rank; in
+// parallel runs each follows a halo rebuild),
 // ranks, ghost_spheres (all ranks, at the end), bytes_per_step (sent to other ranks by all
 // ranks, mean over the run), pairs_per_sphere and contacts_per_sphere (sphere-sphere pairs of
 // the neighbour lists and touching ones, at the end, over the spheres: the neighbour-search
@@ -35,7 +36,7 @@
 // (dem_exchange.hpp). -pour_periodic_x makes x periodic (no x walls; bodies wrap, ghost images
 // shifted by L, also on one rank). Insertion: every rank draws the same bodies and keeps those
 // it owns. Snapshots, CSV files and checkpoints are collective. The time series adds the
-// total momentum; the progress line adds ghosts and halo rebuilds.
+// total momentum; the progress line adds ghosts and neighbour-list builds.
 // Checkpoint: the particles with their contact history (particle_checkpoint.hpp) and the
 // insertion's random state and counters, the removal counters and transport interval
 // (transport.csv continues); written right after a halo rebuild so that a restart on the same
@@ -151,7 +152,10 @@ class PourScene final : public Scene {
                (double)(region.hi - region.lo).y(), (double)(region.hi - region.lo).z());
     PetscCall(parallel::rebalance(decomposition_, particles, balance_));
     PetscCall(parallel::initial_rebuild(dem_, exchange_, 0));
-    parallel::connect(dem_, exchange_);
+    // One rank and a closed box: no body can migrate and no ghost exists, so the DEM system's
+    // own one-rank step does the same work without the exchange's empty halo updates, reverse
+    // sums and rebuild bounds (7-9 % of the instructions of a step, measured by callgrind).
+    if (decomposition_.size() > 1 || periodic_x_) parallel::connect(dem_, exchange_);
     PetscCall(snapshots_.setup(ctx.comm, ctx.output_dir));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -219,10 +223,10 @@ class PourScene final : public Scene {
     PetscInt ghosts = exchange_.halo().stats().ghost_spheres;
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPIU_INT, MPI_SUM, ctx_.comm));
     std::snprintf(text, sizeof text,
-                  "bodies %" PetscInt_FMT "  KE %.3e J  halo rebuilds %" PetscInt_FMT
+                  "bodies %" PetscInt_FMT "  KE %.3e J  list builds %" PetscInt_FMT
                   "  ghost spheres %" PetscInt_FMT "  %.3g Msphere-steps/s",
                   insertion_.inserted() - removal_.removed(), (double)last_ke_,
-                  exchange_.stats().rebuilds, ghosts,
+                  dem_.neighbors().builds(), ghosts,
                   1e-6 * (pour_.rate() > 0 && settled_.steps == 0 ? pour_.rate() : settled_.rate()));
     *line = text;
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -318,6 +322,8 @@ class PourScene final : public Scene {
                          (PetscReal)dem_.neighbors().first.size(),
                          (PetscReal)dem_.contact_stats().sphere_contacts};
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, comm, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
+    PetscReal builds = static_cast<PetscReal>(dem_.neighbors().builds());
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &builds, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
     // CPU time of the steps per rank (MPI polling included): far below the wall time when the
     // machine is loaded and the ranks wait to be scheduled. Messages and reductions: PETSc's
     // counters (every MPI call of PETSc and Talus), over whole driver steps.
@@ -339,7 +345,7 @@ class PourScene final : public Scene {
         {{(PetscReal)(insertion_.inserted() - removal_.removed())}, {width_}, {zmax}, {sums[0]},
          {phi_core}, {phi_bed}, {spheres}, {steps}, {seconds[0]}, {rate},
          {(PetscReal)settled_.steps}, {seconds[1]}, {settled_rate},
-         {(PetscReal)exchange_.stats().rebuilds}, {(PetscReal)decomposition_.size()},
+         {builds}, {(PetscReal)decomposition_.size()},
          {comm[0]}, {steps > 0 ? comm[1] / steps : 0.0}, {spheres > 0 ? comm[2] / spheres : 0.0},
          {spheres > 0 ? comm[3] / spheres : 0.0}, {cpu[0]}, {cpu[1]}, {counts[0] / counted},
          {counts[1] / counted}}));
