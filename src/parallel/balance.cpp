@@ -73,6 +73,13 @@ PetscErrorCode read_balance_options(MPI_Comm comm, BalanceOptions *options) {
   PetscCall(opt::real(PetscOptionsObject, "-dem_balance_sphere_cost",
                       "Cost of one sphere relative to one fluid cell per step (from -log_view)",
                       options->sphere_cost, &options->sphere_cost, opt::NonNegative));
+  PetscCall(opt::integer(PetscOptionsObject, "-dem_balance_interval",
+                         "Steps between imbalance checks during the run (DEM-only scenes); 0 = "
+                         "balance at set-up only",
+                         options->interval, &options->interval, 0));
+  PetscCall(opt::real(PetscOptionsObject, "-dem_balance_threshold",
+                      "Re-balance during the run when max/mean work per rank exceeds this",
+                      options->threshold, &options->threshold, opt::Range{1.0, PETSC_MAX_REAL}));
   PetscOptionsEnd();
   options->axis = axis == "none" ? -1 : axis[0] - 'x';
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -161,6 +168,17 @@ PetscErrorCode rebalance_grid(grid::Grid &grid, Decomposition &dec, const dem::P
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode set_ranges(Decomposition &dec, int axis, const std::vector<PetscInt> &ranges) {
+  PetscFunctionBeginUser;
+  std::array<std::vector<PetscInt>, 3> all;
+  for (int d = 0; d < 3; ++d) all[d] = dec.ranges(d);
+  all[axis] = ranges;
+  const Vec3 origin = dec.origin(), length = dec.length();
+  const std::array<bool, 3> periodic{dec.periodic(0), dec.periodic(1), dec.periodic(2)};
+  PetscCall(dec.setup_box(dec.comm(), origin, length, periodic, all, dec.cells()));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
                          const BalanceOptions &options, BalanceReport *report) {
   PetscFunctionBeginUser;
@@ -169,14 +187,27 @@ PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
              "rebalance() re-creates a DEM-only decomposition; with a fluid grid, give "
              "balanced_ranges() to the grid instead");
   BalanceReport r;
-  std::array<std::vector<PetscInt>, 3> ranges;
-  for (int d = 0; d < 3; ++d) ranges[d] = dec.ranges(d);
-  PetscCall(balanced_ranges(dec, store, options, &ranges[options.axis], &r));
-  const Vec3 origin = dec.origin(), length = dec.length();
-  const std::array<bool, 3> periodic{dec.periodic(0), dec.periodic(1), dec.periodic(2)};
-  PetscCall(dec.setup_box(dec.comm(), origin, length, periodic, ranges, dec.cells()));
+  std::vector<PetscInt> ranges;
+  PetscCall(balanced_ranges(dec, store, options, &ranges, &r));
+  PetscCall(set_ranges(dec, options.axis, ranges));
   PetscCall(print_report(dec, options, r, "DEM box"));
   if (report) *report = r;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode rebalance_during_run(Decomposition &dec, const dem::ParticleStore &store,
+                                    const BalanceOptions &options, PetscInt step, bool *changed) {
+  PetscFunctionBeginUser;
+  *changed = false;
+  if (options.axis < 0 || options.interval == 0 || dec.size() == 1 || step == 0 || step % options.interval != 0)
+    PetscFunctionReturn(PETSC_SUCCESS);
+  PetscReal imbalance;
+  PetscCall(work_imbalance(dec, store, options.sphere_cost, &imbalance));
+  if (imbalance <= options.threshold) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscPrintf(dec.comm(), "Step %" PetscInt_FMT ": work imbalance %.3f above -dem_balance_threshold %.3f, re-balancing\n",
+                        step, (double)imbalance, (double)options.threshold));
+  PetscCall(rebalance(dec, store, options));
+  *changed = true;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -44,10 +44,13 @@
 // Case: cases/pour/pour.opts. Tests: tests/cases/pour.cmake with tests/verification/pour_check.cpp;
 // parallel: tests/cases/parallel.cmake with tests/verification/parallel_pour_check.cpp.
 // Benchmark: tests/benchmarks/pour_benchmark.py, tests/benchmarks/parallel_pour_benchmark.py.
+#include <petscviewerhdf5.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <sstream>
 
 #include <sys/resource.h>
 
@@ -167,6 +170,9 @@ class PourScene final : public Scene {
     count_messages();
     const double start = MPI_Wtime(), cpu_start = cpu_seconds();
     auto &particles = dem_.particles();
+    bool rebalanced = false;
+    PetscCall(parallel::rebalance_during_run(decomposition_, particles, balance_, steps_++, &rebalanced));
+    if (rebalanced) PetscCall(parallel::initial_rebuild(dem_, exchange_, steps_));
     // New or removed bodies need the ghosts out of the store; the changed layout makes the
     // next DEM step rebuild the halo on every rank.
     if (insertion_.due(t, dt)) particles.clear_ghosts();
@@ -245,12 +251,38 @@ class PourScene final : public Scene {
                   (double)width_, (double)height_, (int)periodic_x_);
     return text + parallel::grading_signature(insertion_);
   }
+  // Besides the DEM state: the step count and the ownership ranges along the balance axis
+  // (re-balancing during the run changes them; a restart on the same rank count takes them
+  // back before the bodies, so the bodies return to the ranks that saved them).
   PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
-    return parallel::save_dem(hdf5, dem_state(), {});
+    PetscFunctionBeginUser;
+    PetscCall(parallel::save_dem(hdf5, dem_state(), {{static_cast<PetscReal>(steps_)}}));
+    if (balance_.axis >= 0) {
+      std::string ranges;
+      for (PetscInt n : decomposition_.ranges(balance_.axis)) ranges += std::to_string(n) + " ";
+      PetscCall(PetscViewerHDF5WriteAttribute(hdf5, "/dem", "balance_ranges", PETSC_STRING, ranges.c_str()));
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
-    std::vector<PetscReal> none;
-    return parallel::load_dem(hdf5, decomposition_, dem_state(), 0, &none);
+    std::vector<PetscReal> counters;
+    PetscBool has = PETSC_FALSE;
+    PetscFunctionBeginUser;
+    if (balance_.axis >= 0) PetscCall(PetscViewerHDF5HasAttribute(hdf5, "/dem", "balance_ranges", &has));
+    if (has) {
+      char *text = nullptr;
+      PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "balance_ranges", PETSC_STRING, nullptr, &text));
+      std::istringstream in(text);
+      PetscCall(PetscFree(text));
+      std::vector<PetscInt> ranges;
+      for (PetscInt n; in >> n;) ranges.push_back(n);
+      // On another rank count the set-up's balance stands (the bodies migrate to it).
+      if (ranges.size() == decomposition_.ranges(balance_.axis).size())
+        PetscCall(parallel::set_ranges(decomposition_, balance_.axis, ranges));
+    }
+    PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), 1, &counters));
+    steps_ = static_cast<PetscInt>(counters[0]);
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
 
   PetscErrorCode finish(PetscReal t) override {
@@ -387,6 +419,7 @@ class PourScene final : public Scene {
   double cpu_seconds_ = 0.0;
   PetscLogDouble messages_ = 0, reductions_ = 0, last_sent_ = 0, last_reduced_ = 0;
   PetscInt counted_steps_ = -1;  // steps whose whole loop the counters cover
+  PetscInt steps_ = 0;  // steps taken (the re-balancing schedule), checkpointed
   dem::ParticleOutput snapshots_;
 };
 

@@ -67,7 +67,7 @@ endforeach()
 # exactly, another trajectory) continued with -restart to 40 ms (same rank count:
 # bit-identical), and continued on other rank counts.
 set(_restart ${_pour_small} -pour_periodic_x -checkpoint_interval 0.02)
-foreach(np 2 3)
+foreach(np 1 2 3)
   set(out ${TALUS_TEST_OUTPUT}/parallel_restart.np${np})
   talus_parallel_run(NAME parallel_restart_full.np${np} NP ${np} OUT ${out}/full ARGS ${_restart})
   talus_parallel_run(NAME parallel_restart_half.np${np} NP ${np} OUT ${out}/split
@@ -148,3 +148,27 @@ talus_parallel_check(NAME parallel_pour_packing.np2 FILTER ParallelPourCheck.Pac
                      OUT ${TALUS_TEST_OUTPUT}/parallel_pour_packing.np2
                      REFERENCE ${TALUS_TEST_OUTPUT}/pour_spheres
                      REQUIRES parallel_pour_packing.np2 pour_spheres)
+
+# Re-balancing during the run: the small pour split along z (1 x 1 x 2 ranks), its ownership
+# ranges chosen again from the measured work every 100 steps (-dem_balance_threshold 1: at every
+# check; the cut moves at steps 200 and 600 as the bodies settle). Bodies migrate with their whole
+# state, so against the one-rank run the counts match every step, the contact counts over all 800
+# steps and momentum and kinetic energy to 1e-10 (measured 6e-15). Then a restart of it on the
+# same ranks is bit-identical (the checkpoint carries the ranges and the step count).
+set(_rebalance ${_pour_small} -dem_decomposition_procs 1,1,2 -dem_balance_axis z
+    -dem_balance_sphere_cost 100 -dem_balance_interval 100 -dem_balance_threshold 1)
+set(out ${TALUS_TEST_OUTPUT}/parallel_pour_rebalance)
+talus_parallel_run(NAME parallel_pour_rebalance NP 2 OUT ${out}/full ARGS ${_rebalance} -checkpoint_interval 0.02)
+talus_parallel_check(NAME parallel_pour_rebalance FILTER ParallelPourCheck.MatchesOneRank
+                     OUT ${out}/full REFERENCE ${TALUS_TEST_OUTPUT}/parallel_pour_closed.np1
+                     REQUIRES parallel_pour_rebalance parallel_pour_closed.np1 ENV TALUS_COMPARE_STEPS=800)
+talus_parallel_run(NAME parallel_pour_rebalance_half NP 2 OUT ${out}/split
+                   ARGS ${_rebalance} -checkpoint_interval 0.02 -max_steps 400 -checkpoint_file ${out}/half.h5)
+talus_parallel_run(NAME parallel_pour_rebalance_continue NP 2 OUT ${out}/split REQUIRES parallel_pour_rebalance_half
+                   ARGS ${_rebalance} -checkpoint_interval 0.02 -restart ${out}/half.h5)
+talus_parallel_check(NAME parallel_pour_rebalance_restart FILTER ParallelPourCheck.RestartIsBitIdentical
+                     OUT ${out}/split REFERENCE ${out}/full
+                     REQUIRES parallel_pour_rebalance parallel_pour_rebalance_continue)
+talus_add_failure_test(NAME dem_balance_threshold_below_one
+                       ARGS ${_pour_small} -dem_balance_axis x -dem_balance_interval 10 -dem_balance_threshold 0.9
+                       MESSAGE "-dem_balance_threshold")
