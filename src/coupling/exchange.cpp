@@ -26,7 +26,8 @@ PetscErrorCode single_sphere_view(const dem::ParticleStore &store, SphereView *v
   *view = SphereView{std::span<const Vec3>(s.position.data(), n),
                      std::span<const PetscReal>(s.radius.data(), n),
                      std::span<const PetscReal>(b.mass.data(), n),
-                     std::span<const std::uint8_t>(b.flags.data(), n)};
+                     std::span<const std::uint8_t>(b.flags.data(), n),
+                     std::span<const std::int64_t>(b.id.data(), n)};
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -98,6 +99,44 @@ void MomentumExchange::resize(std::size_t n) {
                   &u_eff_})
     v->resize(n);
   if (impulse_.size() != n) impulse_.assign(n, Vec3::Zero());
+  if (step_travel_.size() != n) step_travel_.assign(n, Vec3::Zero());
+}
+
+const Vec3 *MomentumExchange::last_mean_velocity(std::int64_t id, std::size_t p) {
+  if (p < last_id_.size() && last_id_[p] == id) return &last_mean_velocity_[p];  // same order
+  if (last_by_id_.size() != last_id_.size()) {
+    last_by_id_.resize(last_id_.size());
+    for (std::size_t i = 0; i < last_by_id_.size(); ++i) last_by_id_[i] = i;
+    std::sort(last_by_id_.begin(), last_by_id_.end(),
+              [this](std::size_t a, std::size_t b) { return last_id_[a] < last_id_[b]; });
+  }
+  const auto it = std::lower_bound(last_by_id_.begin(), last_by_id_.end(), id,
+                                   [this](std::size_t i, std::int64_t v) { return last_id_[i] < v; });
+  if (it == last_by_id_.end() || last_id_[*it] != id) return nullptr;  // new here
+  return &last_mean_velocity_[*it];
+}
+
+PetscErrorCode MomentumExchange::carry_travel(const SphereView &spheres) {
+  PetscFunctionBeginUser;
+  if (spheres.id.empty()) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCheck(step_travel_.size() == spheres.size(), PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "MomentumExchange: %zu spheres given for %zu accumulated displacements",
+             spheres.size(), step_travel_.size());
+  // Merge this rank's travel so far into the table by id (a body that leaves the rank takes
+  // its part with it: its mean velocity then falls back to the sampled one, see sample_fluid).
+  std::vector<std::pair<std::int64_t, Vec3>> merged;
+  merged.reserve(carried_travel_.size() + spheres.size());
+  for (std::size_t p = 0; p < spheres.size(); ++p) merged.emplace_back(spheres.id[p], step_travel_[p]);
+  std::sort(merged.begin(), merged.end(),
+            [](const auto &a, const auto &b) { return a.first < b.first; });
+  for (const auto &[id, travel] : carried_travel_) {
+    auto it = std::lower_bound(merged.begin(), merged.end(), id,
+                               [](const auto &e, std::int64_t v) { return e.first < v; });
+    if (it != merged.end() && it->first == id) it->second += travel;
+  }
+  carried_travel_ = std::move(merged);
+  std::fill(step_travel_.begin(), step_travel_.end(), Vec3::Zero());
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode MomentumExchange::update_fluid_fraction(const SphereView &spheres,
@@ -159,7 +198,14 @@ PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
     f_pres_[p] = pressure_force ? pressure_gradient_force(diameter_[p], grad_p_[p]) : Vec3::Zero();
     // The displaced liquid's response to a change of the particle's velocity (exchange.hpp).
     const PetscReal eps = eps_p_[p], phi = 1.0 - eps;
-    v_ref_[p] = velocities[p];
+    // The last step's u_f and grad p answer the displacement of the spheres over that step,
+    // i.e. their MEAN velocity over it, which d(eps)/dt and the drag source saw; linearising
+    // about the velocity at the step's end instead leaves beta c (v_end - v_mean) of lagged
+    // force, which flips sign from step to step and grows in a sheared bed (exchange.hpp).
+    const Vec3 *mean = spheres.id.empty() || !implicit_displacement_
+                           ? nullptr
+                           : last_mean_velocity(spheres.id[p], p);
+    v_ref_[p] = mean ? *mean : velocities[p];
     c_drag_[p] = implicit_displacement_ ? phi / eps : 0.0;
     c_pressure_[p] = implicit_displacement_ && pressure_force ? phi / (eps * eps) : 0.0;
     m_eff_[p] =
@@ -197,18 +243,23 @@ PetscErrorCode MomentumExchange::kick(const SphereView &spheres, PetscReal h, co
   PetscCall(check_drag_step(PetscObjectComm((PetscObject)layout_.dm), integration_, h, tau_min));
   std::copy(velocities.begin(), velocities.end(), start_velocity_.begin());
   advance_under_drag(integration_, h, beta_eff_, m_eff_, u_eff_, accel_, velocities, drag_force_);
+  step_time_ += h;
   for (std::size_t p = 0; p < n; ++p) {
-    // drag_force_ is the whole fluid force but f_pres over the sub-step; the drag, which the
-    // fluid gets back, is its part beta (u_f - v) + c_drag beta (v_ref - v) at the sub-step's
-    // mean velocity v_mean = u_eff - drag_force / beta_eff.
-    Vec3 drag = Vec3::Zero();
+    // drag_force_ is the whole fluid force but f_pres over the sub-step. What the fluid gets
+    // back is its part beta (u_f - v) at the sub-step's mean velocity v_mean = u_eff -
+    // drag_force / beta_eff: the displacement part beta c_d (v_ref - v) is the particle's share
+    // of the fluid's own response to the step's motion, which the fluid produces itself
+    // through continuity and its implicit K (u^n - u^{n+1}); returned as well it would count
+    // twice and bend the pore pressure by K c_d (v_mean - v_ref) / eps.
+    Vec3 drag = Vec3::Zero(), v_mean = 0.5 * (start_velocity_[p] + velocities[p]);
     if (spheres.frozen(p)) {
-      velocities[p] = start_velocity_[p];
+      v_mean = velocities[p] = start_velocity_[p];
       drag = drag_force_[p] = beta_[p] * (u_f_[p] - velocities[p]);
     } else if (beta_eff_[p] > 0) {
-      const Vec3 v_mean = u_eff_[p] - drag_force_[p] / beta_eff_[p];
-      drag = beta_[p] * ((u_f_[p] - v_mean) + c_drag_[p] * (v_ref_[p] - v_mean));
+      v_mean = u_eff_[p] - drag_force_[p] / beta_eff_[p];
+      drag = beta_[p] * (u_f_[p] - v_mean);
     }
+    step_travel_[p] += h * v_mean;
     impulse_[p] += h * drag;
     step_impulse_ += h * drag;
     step_fluid_impulse_ += h * (drag_force_[p] + f_pres_[p]);
@@ -229,6 +280,7 @@ PetscErrorCode MomentumExchange::deposit_impulses(const SphereView &spheres) {
     for (int c = 0; c < 3; ++c) scratch_[3 * p + c] = -impulse_[p][c] * per_volume;
   PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, scratch_, 3, reaction_local_));
   std::fill(impulse_.begin(), impulse_.end(), Vec3::Zero());
+  PetscCall(carry_travel(spheres));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -247,6 +299,20 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
   PetscCall(smoother_.smooth_components(source, 3));
   last_step_impulse_ = step_impulse_;
   last_step_fluid_impulse_ = step_fluid_impulse_;
+  // The step's mean velocity of every sphere, in their present order, for the next v_ref.
+  if (step_time_ > 0)
+    last_id_.assign(spheres.id.begin(), spheres.id.end());
+  else
+    last_id_.clear();
+  last_mean_velocity_.resize(last_id_.size());
+  last_by_id_.clear();
+  for (std::size_t p = 0; p < last_id_.size(); ++p) {
+    const auto it = std::lower_bound(carried_travel_.begin(), carried_travel_.end(), last_id_[p],
+                                     [](const auto &e, std::int64_t v) { return e.first < v; });
+    last_mean_velocity_[p] = it->second / step_time_;
+  }
+  carried_travel_.clear();
+  step_time_ = 0.0;
   step_impulse_ = step_fluid_impulse_ = Vec3::Zero();
 
   for (std::size_t p = 0; p < n; ++p) k_p_[p] = beta_[p] * per_volume;

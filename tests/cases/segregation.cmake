@@ -37,3 +37,25 @@ foreach(buoyancy archimedes pressure_gradient)
                  CHECK "SegregationRest.${_check}"
                  LABELS verification TIMEOUT 300)
 endforeach()
+# The same bed sheared by the lid (0.083 m/s) for 0.6 s (42 fluid steps of 1.4e-2 s), with
+# either buoyancy model: with -V grad p the fluid force must stay the buoyancy (bounded) and the
+# run must agree with Archimedes' (tests/verification/segregation_check.cpp, SegregationSheared).
+# Before the fix of the implicit displacement's reference velocity (the step's mean velocity,
+# include/talus/coupling/exchange.hpp) the pressure_gradient run burst from t = 0.2 s on: the
+# fluid force alternated in sign from step to step and grew ~1.6x per step. About 25 s each.
+foreach(buoyancy archimedes pressure_gradient)
+  talus_add_case(NAME segregation_sheared_${buoyancy}
+                 ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+                      -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
+                      -dem_friction 0.1 -segregation_settle_speed 1e-4
+                      -coupling_buoyancy ${buoyancy} -t_final 0.6
+                      -segregation_sample_interval 0.01 -segregation_average_start 0
+                      -output_interval 0 -progress_interval 1000
+                 LABELS verification TIMEOUT 300)
+endforeach()
+add_test(NAME check.segregation_sheared
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=SegregationSheared.*)
+set_tests_properties(check.segregation_sheared PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/segregation_sheared_pressure_gradient;TALUS_REFERENCE=${TALUS_TEST_OUTPUT}/segregation_sheared_archimedes"
+                     LABELS verification
+                     FIXTURES_REQUIRED "segregation_sheared_archimedes;segregation_sheared_pressure_gradient")

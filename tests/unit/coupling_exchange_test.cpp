@@ -131,21 +131,24 @@ void check_balance(const char *options) {
   EXPECT_NEAR(k_sum * s.layout.cell_volume(), beta_sum, 1e-12 * beta_sum) << options;
 }
 
-// With -coupling_buoyancy pressure_gradient and the implicit displacement the particles also
-// feel the pore pressure's response to their velocity change (exchange.hpp), which the fluid
-// does not get back (model A): the balance is checked with Archimedes' buoyancy there, and
-// with -V grad p with the explicit displacement.
+// The source S is the exact reaction to the drag beta (u_f - v) the spheres received. With the
+// implicit displacement (the default) the spheres also get beta c_d (v_ref - v): their share
+// of the liquid's response to their motion, which the fluid produces itself through
+// continuity and its implicit drag K (u^n - u^{n+1}) and does not get in S (exchange.hpp); so
+// the round-off balance of S is checked with the explicit displacement, where that share is
+// zero.
 TEST(CouplingExchange, MomentumBalancesToRoundOff) {
-  check_balance("-drag_model di_felice -coupling_buoyancy archimedes");
+  check_balance("-drag_model di_felice -coupling_buoyancy archimedes -coupling_displacement explicit");
   check_balance(
       "-drag_model gidaspow -coupling_void_fraction centre -coupling_displacement explicit");
   check_balance(
       "-drag_model di_felice -coupling_void_fraction_assignment linear -coupling_buoyancy "
-      "archimedes");
+      "pressure_gradient -coupling_displacement explicit");
   // Smoothed fields: conservation to the smoothing solver's tolerance, here set to round-off.
   check_balance(
       "-drag_model koch_hill -coupling_smoothing_length 0.02 "
-      "-coupling_smoothing_ksp_rtol 1e-15 -coupling_buoyancy archimedes");
+      "-coupling_smoothing_ksp_rtol 1e-15 -coupling_buoyancy archimedes "
+      "-coupling_displacement explicit");
 }
 
 // Terminal speed reached by one sphere through the whole exchange path.

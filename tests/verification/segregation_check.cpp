@@ -32,6 +32,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -177,3 +178,48 @@ void check_bed_at_rest(bool pressure_gradient) {
 
 TEST(SegregationRest, Archimedes) { check_bed_at_rest(false); }
 TEST(SegregationRest, PressureGradient) { check_bed_at_rest(true); }
+
+// SegregationSheared: the 700-grain bed sheared by the lid for 0.6 s with -coupling_buoyancy
+// pressure_gradient (TALUS_OUTPUT) against the same run with archimedes (TALUS_REFERENCE)
+// (tests/cases/segregation.cmake, segregation_sheared_*).
+//  - bounded: on every step the whole vertical fluid force on the grains lies between 0.95 B
+//    and 1.15 B (B = rho_f g V; at rest it is B + D / eps_b = 1.05 B, see SegregationRest;
+//    measured 1.006-1.073 B). Before the fix of the implicit displacement's reference velocity
+//    (include/talus/coupling/exchange.hpp) it swung between -10 B and 3.5 B by t = 0.4 s;
+//  - agrees with Archimedes: the rms grain speed at the end within 25 % (measured 0.54 against
+//    0.59 mm/s; before the fix 40 mm/s), the mean stream-wise drag over 0.3-0.6 s within 20 %
+//    (measured 0.74 against 0.67 mN), the mean height of the fine grains within 0.05 mm.
+TEST(SegregationSheared, PressureGradientStaysBoundedAndMatchesArchimedes) {
+  const char *reference = std::getenv("TALUS_REFERENCE");
+  ASSERT_NE(reference, nullptr) << "TALUS_REFERENCE (the archimedes run) is not set";
+  const double d_f = summary("d_fine"), d_c = summary("d_coarse");
+  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
+  const double volume = M_PI / 6 *
+                        (s.at("count_fine")[0] * std::pow(d_f, 3) +
+                         s.at("count_coarse")[0] * std::pow(d_c, 3));
+  const double buoyancy = kRhoF * kG * volume, mass = kRhoP * volume;
+  const auto pg = talus::test::read_csv(dir() + "/time_series.csv");
+  const auto ar = talus::test::read_csv(std::string(reference) + "/time_series.csv");
+  ASSERT_GE(pg.at("t").size(), 20u);
+  for (std::size_t r = 0; r < pg.at("t").size(); ++r) {
+    EXPECT_GT(pg.at("fluid_force_z")[r], 0.95 * buoyancy) << "t = " << pg.at("t")[r];
+    EXPECT_LT(pg.at("fluid_force_z")[r], 1.15 * buoyancy) << "t = " << pg.at("t")[r];
+  }
+  auto rms_speed = [mass](const auto &ts) {
+    return std::sqrt(2 * ts.at("particle_ke").back() / mass);
+  };
+  auto mean_drag_x = [](const auto &ts) {
+    double sum = 0, n = 0;
+    for (std::size_t r = 0; r < ts.at("t").size(); ++r)
+      if (ts.at("t")[r] >= 0.5 * ts.at("t").back()) sum += ts.at("drag_x")[r], n += 1;
+    return sum / n;
+  };
+  const double v_pg = rms_speed(pg), v_ar = rms_speed(ar);
+  const double d_pg = mean_drag_x(pg), d_ar = mean_drag_x(ar);
+  EXPECT_NEAR(v_pg, v_ar, 0.25 * v_ar);
+  EXPECT_NEAR(d_pg, d_ar, 0.2 * std::abs(d_ar));
+  EXPECT_NEAR(pg.at("mean_height_fine").back(), ar.at("mean_height_fine").back(), 0.05e-3);
+  std::printf("sheared bed: rms grain speed %.3g m/s (archimedes %.3g), drag_x %.3g N "
+              "(archimedes %.3g)\n",
+              v_pg, v_ar, d_pg, d_ar);
+}

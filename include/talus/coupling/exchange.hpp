@@ -17,7 +17,10 @@
 //     fluid), stable for any h / tau with the implicit or exponential scheme; the drag impulse
 //     each sphere received, F_drag h, is accumulated;
 //     the displaced liquid (-coupling_displacement implicit, default): u_f and grad p are the
-//     last fluid step's answer to the particle velocity v_ref it saw (v at sample_fluid). When
+//     last fluid step's answer to the particle velocity v_ref it saw: the sphere's MEAN
+//     velocity over that step (its displacement / dt_f, which d(eps)/dt and the drag source
+//     saw; kept by body id through re-orderings; v at sample_fluid for a sphere new on this
+//     rank, on the first step, or with SphereView::id empty). When
 //     the grains of a region change velocity together, continuity (d(eps)/dt + div(eps u) = 0)
 //     moves the liquid by -(phi / eps) dv at once and, where drag holds the liquid, its pore
 //     pressure by eps dq = K dv / eps. Taken a fluid step late (explicit), a bed denser than
@@ -31,18 +34,31 @@
 //     eps u_f + phi v_ref with coefficient beta / eps^2 (the consolidation drag of a bed).
 //     Nothing changes where v = v_ref (steady states: settling, Ergun, Wen-Yu) or phi -> 0; the
 //     cost: one grain changing velocity alone, against still neighbours, is damped as if they
-//     all did (its transient then takes a few fluid steps instead of tau). The c_d part is drag
-//     and goes back to the fluid; the c_p part is pore pressure (model A: not returned).
+//     all did (its transient then takes a few fluid steps instead of tau). Neither part goes
+//     back to the fluid: the c_d part is the drag change the liquid's own response brings,
+//     which the fluid produces itself through continuity and its implicit K (u^n - u^{n+1});
+//     the c_p part is pore pressure (model A: not returned).
+//     Two ways to get this wrong, both of which made the sheared Couette bed burst with -V grad
+//     p (fluid force alternating in sign, growing ~1.6x per fluid step of 1.4e-2 s), while a
+//     bed at rest stayed still: (i) v_ref = v at the step's END: the fluid's u_f, p answer the
+//     MEAN velocity, so a sphere whose velocity changed within the step (a bed breathing on
+//     its contacts, relaxing in about a fluid step) kept a lagged force beta c (v_end - v_mean);
+//     (ii) returning the c_d part in S as well: the fluid then counted the displacement twice
+//     and its pore pressure carried K c_d (v_mean - v_ref) / eps, felt by the spheres a step
+//     later as -beta c_d^2 (v_mean - v_ref). Fixing (ii) alone only delayed the burst.
 //     Covered by tests/cases/segregation.cmake (segregation_rest_*: before, the fluid force on
-//     a bed at rest swung by +-13 buoyancies with archimedes and 10^5 with pressure_gradient);
+//     a bed at rest swung by +-13 buoyancies with archimedes and 10^5 with pressure_gradient;
+//     segregation_sheared_*: the sheared bed with -V grad p stays within 0.95-1.15 buoyancies
+//     and agrees with Archimedes');
 //  4. exchange_fields: the momentum source per unit volume of eq. 5 as the exact reaction to
-//     those impulses, deposited with the kernel and smoothed,
+//     the impulses of beta (u_f - v), deposited with the kernel and smoothed,
 //        S_c = - sum_p w_pc J_p / (V_cell dt_f),
 //     and the implicit drag coefficient K_c = sum_p w_pc beta_p / V_cell. The fluid takes the
 //     drag semi-implicitly as  S + K (u_f^n - u_f^{n+1})  in its momentum equation (per unit
 //     volume, interstitial u_f): stable however stiff K is, and equal to S, the particles'
 //     exact reaction, at u_f^{n+1} = u_f^n, so the exchange balances at steady state and to
-//     O(dt_f) otherwise; the fully explicit S alone balances to round-off (tested).
+//     O(dt_f) otherwise; S alone balances the particles' drag to round-off with the explicit
+//     displacement (tested; with the implicit one the particles' c_d part is the fluid's K term).
 //     When DEM migration reorders the spheres within a fluid step, deposit_impulses first
 //     puts the impulses so far into the source at the spheres' places (nothing is lost).
 // A drag law used out of range (particles larger than the averaging length, solid fraction
@@ -82,6 +98,9 @@ struct SphereView {
   // dem::BodyFlag bits per sphere, or empty (all mobile). A frozen sphere (a fixed bed) keeps
   // its velocity and gives the fluid its steady drag beta_p (u_f - v) over every sub-step.
   std::span<const std::uint8_t> flags = {};
+  // Body ids per sphere, or empty: then the implicit displacement linearises about the
+  // velocity at sampling instead of the last step's mean velocity (see MeanVelocities).
+  std::span<const std::int64_t> id = {};
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t p) const { return !flags.empty() && (flags[p] & dem::kFrozen); }
 };
@@ -172,6 +191,17 @@ class MomentumExchange {
   std::vector<PetscReal> c_drag_, c_pressure_, beta_eff_;
   std::vector<Vec3> u_f_, grad_p_, f_pres_, accel_, drag_force_, start_velocity_, impulse_;
   std::vector<Vec3> v_ref_, u_eff_;
+  // Mean velocities over fluid steps by body id, for v_ref: the step in progress (sum of
+  // h v over the kicks so far, per sphere, with what was carried over a re-ordering by id)
+  // and the last completed step's, held in the order of its spheres.
+  std::vector<Vec3> step_travel_;
+  std::vector<std::pair<std::int64_t, Vec3>> carried_travel_;  // sorted by id
+  std::vector<std::int64_t> last_id_;
+  std::vector<Vec3> last_mean_velocity_;
+  std::vector<std::size_t> last_by_id_;  // indices into last_id_ sorted by id (lazily)
+  PetscReal step_time_ = 0.0;
+  PetscErrorCode carry_travel(const SphereView &spheres);
+  const Vec3 *last_mean_velocity(std::int64_t id, std::size_t p);
   PetscLogEvent sample_event_ = 0, kick_event_ = 0, exchange_event_ = 0;
 };
 
