@@ -172,6 +172,27 @@ PetscErrorCode MomentumExchange::restore_fluid_fraction(Vec fluid_fraction) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+std::vector<PetscReal> MomentumExchange::mean_velocity_words() const {
+  std::vector<PetscReal> words;
+  words.reserve(4 * last_id_.size());
+  for (std::size_t p = 0; p < last_id_.size(); ++p) {
+    words.push_back(static_cast<PetscReal>(last_id_[p]));  // ids stay below 2^53: exact
+    for (int c = 0; c < 3; ++c) words.push_back(last_mean_velocity_[p][c]);
+  }
+  return words;
+}
+
+void MomentumExchange::restore_mean_velocity_words(std::span<const PetscReal> words) {
+  const std::size_t n = words.size() / 4;
+  last_id_.resize(n);
+  last_mean_velocity_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    last_id_[p] = static_cast<std::int64_t>(words[4 * p]);
+    last_mean_velocity_[p] = Vec3(words[4 * p + 1], words[4 * p + 2], words[4 * p + 3]);
+  }
+  last_by_id_.clear();
+}
+
 PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
                                               std::span<const Vec3> velocities, Vec velocity_local,
                                               Vec pressure_local, PetscReal fluid_density,

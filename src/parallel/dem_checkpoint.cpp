@@ -23,18 +23,22 @@ std::string grading_signature(const dem::Insertion &insertion) {
 }
 
 // Besides the bodies: per rank, the removal's share of the current transport interval (2 words
-// per size class) followed by the insertion's random state (text, the same on every rank);
-// global, the insertion counters, the removal counters, then the scene's.
-PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal> scene_counters) {
+// per size class), the number of the scene's words and those words, then the insertion's random
+// state (text, the same on every rank); global, the insertion counters, the removal counters,
+// then the scene's.
+PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal> scene_counters,
+                        std::span<const PetscReal> scene_rank_words) {
   ParticleExtras e;
   std::vector<PetscReal> removal;
   PetscFunctionBeginUser;
   PetscCall(initial_rebuild(s.dem, s.exchange, -1));
-  const std::vector<PetscReal> share = s.removal.rank_state();
+  std::vector<PetscReal> words = s.removal.rank_state();
+  words.push_back(static_cast<PetscReal>(scene_rank_words.size()));
+  words.insert(words.end(), scene_rank_words.begin(), scene_rank_words.end());
   const std::string random = s.insertion.random_state();
-  e.rank_state.resize(share.size() * sizeof(PetscReal) + random.size());
-  std::memcpy(e.rank_state.data(), share.data(), share.size() * sizeof(PetscReal));
-  std::memcpy(e.rank_state.data() + share.size() * sizeof(PetscReal), random.data(), random.size());
+  e.rank_state.resize(words.size() * sizeof(PetscReal) + random.size());
+  std::memcpy(e.rank_state.data(), words.data(), words.size() * sizeof(PetscReal));
+  std::memcpy(e.rank_state.data() + words.size() * sizeof(PetscReal), random.data(), random.size());
   e.counters = s.insertion.counters();
   PetscCall(s.removal.counters(&removal));
   e.counters.insert(e.counters.end(), removal.begin(), removal.end());
@@ -44,7 +48,8 @@ PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal>
 }
 
 PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, DemState s,
-                        std::size_t expected_scene_counters, std::vector<PetscReal> *scene_counters) {
+                        std::size_t expected_scene_counters, std::vector<PetscReal> *scene_counters,
+                        std::vector<PetscReal> *scene_rank_words) {
   auto &particles = s.dem.particles();
   MPI_Comm comm = decomposition.comm();
   PetscFunctionBeginUser;
@@ -60,23 +65,35 @@ PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, De
   bool same_layout = false;
   PetscCall(load_particles(hdf5, decomposition, particles, &s.dem.contact_history(), &saved, &same_layout));
 
-  const std::size_t share_words = s.removal.rank_state().size(), share_bytes = share_words * sizeof(PetscReal);
+  const std::size_t share_words = s.removal.rank_state().size();
+  std::size_t state_words = share_words + 1;  // then the scene's words
+  if (saved.rank_state.size() >= state_words * sizeof(PetscReal)) {
+    PetscReal scene_words;
+    std::memcpy(&scene_words, saved.rank_state.data() + share_words * sizeof(PetscReal), sizeof(PetscReal));
+    state_words += static_cast<std::size_t>(scene_words);
+  }
+  const std::size_t state_bytes = state_words * sizeof(PetscReal);
   const std::size_t insertion_words = s.insertion.counters().size(), removal_words = s.removal.counter_words();
   const std::size_t words = insertion_words + removal_words + expected_scene_counters;
-  PetscCheck(saved.rank_state.size() >= share_bytes && saved.counters.size() == words, comm,
+  PetscCheck(saved.rank_state.size() >= state_bytes && saved.counters.size() == words, comm,
              PETSC_ERR_FILE_UNEXPECTED,
              "The checkpoint holds %zu insertion, removal and scene counters, but this run with %zu "
              "size classes needs %zu (a checkpoint of other options, or written before these "
              "counters were saved); restart with the options of the checkpointed run.",
              saved.counters.size(), s.insertion.sizes().size(), words);
-  std::vector<PetscReal> share(share_words);
-  std::memcpy(share.data(), saved.rank_state.data(), share_bytes);
+  std::vector<PetscReal> state(state_words);
+  std::memcpy(state.data(), saved.rank_state.data(), state_bytes);
+  const std::span<const PetscReal> share = std::span<const PetscReal>(state).first(share_words);
+  if (scene_rank_words) {
+    scene_rank_words->clear();
+    if (same_layout) scene_rank_words->assign(state.begin() + share_words + 1, state.end());
+  }
   const std::span<const PetscReal> counters(saved.counters);
-  PetscCall(s.insertion.restore(std::string(reinterpret_cast<const char *>(saved.rank_state.data()) + share_bytes,
-                                            saved.rank_state.size() - share_bytes),
+  PetscCall(s.insertion.restore(std::string(reinterpret_cast<const char *>(saved.rank_state.data()) + state_bytes,
+                                            saved.rank_state.size() - state_bytes),
                                 counters.first(insertion_words)));
   PetscCall(s.removal.restore(counters.subspan(insertion_words, removal_words),
-                              same_layout ? std::span<const PetscReal>(share) : std::span<const PetscReal>()));
+                              same_layout ? share : std::span<const PetscReal>()));
   const auto rest = counters.last(expected_scene_counters);
   scene_counters->assign(rest.begin(), rest.end());
   PetscCall(initial_rebuild(s.dem, s.exchange, -1));

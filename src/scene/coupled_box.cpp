@@ -388,17 +388,18 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
                                   static_cast<PetscReal>(steps_)};
   const std::vector<PetscReal> more = case_counters();
   counters.insert(counters.end(), more.begin(), more.end());
-  PetscCall(parallel::save_dem(hdf5, dem_state(), counters));
+  PetscCall(parallel::save_dem(hdf5, dem_state(), counters, coupling_.mean_velocity_words()));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
   constexpr std::size_t own = 3;  // placed_, eps_bodies_, steps_
-  std::vector<PetscReal> counters;
+  std::vector<PetscReal> counters, mean_velocities;
   PetscFunctionBeginUser;
   PetscCall(FluidBox::load_checkpoint(hdf5));
   PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
-                               &counters));
+                               &counters, &mean_velocities));
+  coupling_.restore_mean_velocity_words(mean_velocities);
   placed_ = static_cast<PetscInt>(counters[0]);
   eps_bodies_ = static_cast<PetscInt>(counters[1]);
   steps_ = static_cast<PetscInt>(counters[2]);

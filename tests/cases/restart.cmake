@@ -27,9 +27,11 @@ set(_restart_bed -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts -dem_ins
 set(_restart_packed -options_file ${_cpl}/packed-bed/packed_bed.opts -t_final 0.1 -dt 5e-3
     -checkpoint_interval 0.05 -progress_interval 100000)
 
-# talus_restart_cases(NAME n ARGS args... STEPS N NP ranks... OTHER from:to... [TOLERANCE r])
+# talus_restart_cases(NAME n ARGS args... STEPS N NP ranks... OTHER from:to... [TOLERANCE r]
+#                     [SCATTER]): SCATTER compares with the scatter between the uninterrupted runs
+#                     on the two rank counts (both must be in NP).
 function(talus_restart_cases)
-  cmake_parse_arguments(T "" "NAME;STEPS;TOLERANCE" "ARGS;NP;OTHER" ${ARGN})
+  cmake_parse_arguments(T "SCATTER" "NAME;STEPS;TOLERANCE" "ARGS;NP;OTHER" ${ARGN})
   if(NOT T_TOLERANCE)
     set(T_TOLERANCE 1e-8)
   endif()
@@ -49,12 +51,19 @@ function(talus_restart_cases)
     list(GET pair 0 from)
     list(GET pair 1 to)
     set(out ${TALUS_TEST_OUTPUT}/restart_${T_NAME}.np${from})
+    set(scatter_fixture "")
+    set(scatter_env "")
+    if(T_SCATTER)
+      set(scatter_fixture restart_${T_NAME}_full.np${to})
+      set(scatter_env TALUS_SCATTER=${TALUS_TEST_OUTPUT}/restart_${T_NAME}.np${to}/full)
+    endif()
     talus_parallel_run(NAME restart_${T_NAME}_other.np${from}to${to} NP ${to} OUT ${out}/other.np${to}
                        REQUIRES restart_${T_NAME}_half.np${from} ARGS ${T_ARGS} -restart ${out}/half.h5)
     talus_parallel_check(NAME restart_${T_NAME}_other.np${from}to${to} FILTER RestartCheck.OtherRanks
                          OUT ${out}/other.np${to} REFERENCE ${out}/full
                          REQUIRES restart_${T_NAME}_full.np${from} restart_${T_NAME}_other.np${from}to${to}
-                         ENV TALUS_RESTART_TOLERANCE=${T_TOLERANCE})
+                                  ${scatter_fixture}
+                         ENV TALUS_RESTART_TOLERANCE=${T_TOLERANCE} ${scatter_env})
   endforeach()
 endfunction()
 
@@ -63,10 +72,10 @@ talus_restart_cases(NAME cavity_implicit ARGS ${_restart_cavity} STEPS 30 NP 2 O
 # Uninterrupted runs on 1 and 2 ranks differ by up to 3.6e-6 in the fluid force (at their second
 # step, then 1e-12), so the run continued on another rank count is held to 1e-5.
 talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 1e-5)
-# The pour is chaotic: uninterrupted runs on 1 and 2 ranks already differ by up to 4e-4 in the
-# fluid kinetic energy (1e-3 in the fluid force) over steps 11-20, so the run continued on another
-# rank count is held to that scatter; the body count to the last body.
-talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 TOLERANCE 3e-3)
+# The pour is chaotic: uninterrupted runs on 1 and 2 ranks already differ by up to 7e-3 in the
+# fluid kinetic energy (2e-3 in the fluid force) over steps 11-20, so the run continued on
+# another rank count is held to 3 times that scatter (SCATTER); the body count to the last body.
+talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER)
 
 # Refusals: a checkpoint of another scene, of another grid, of a run without particles given to
 # a coupled scene; a scene that cannot checkpoint says so at start-up.

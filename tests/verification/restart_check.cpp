@@ -11,7 +11,10 @@
 //    kinetic energy, the particles' kinetic energy and the fluid force on the particles (their
 //    momentum change) within TALUS_RESTART_TOLERANCE relative (default 1e-8): they differ only
 //    by the rounding of other partitions, in the Poisson and smoothing solves (relative
-//    tolerances 1e-9 and 1e-12) and in parallel sums.
+//    tolerances 1e-9 and 1e-12) and in parallel sums. Where collisions amplify that rounding
+//    (a pour), TALUS_SCATTER names the uninterrupted run on the new rank count: each quantity
+//    may then differ by up to 3 times as much as the two uninterrupted runs differ from each
+//    other over the same steps (plus the tolerance).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,7 +83,9 @@ TEST(RestartCheck, OtherRanks) {
   ASSERT_FALSE(step.empty());
   const auto &ref_step = ref.at("step");
   ASSERT_EQ(step.back(), ref_step.back()) << "the continued run took another number of steps";
-  std::map<std::string, double> worst;
+  const char *scatter_dir = std::getenv("TALUS_SCATTER");
+  const Table scatter = scatter_dir ? talus::test::read_last_series(scatter_dir) : Table{};
+  std::map<std::string, double> worst, worst_scatter;
   for (std::size_t k = 0; k < step.size(); ++k) {
     const std::size_t r = static_cast<std::size_t>(step[k] - ref_step.front());
     ASSERT_EQ(ref_step[r], step[k]);
@@ -96,12 +101,16 @@ TEST(RestartCheck, OtherRanks) {
                 std::abs(ref.at("fluid_force_z")[r]);
       if (scale == 0) continue;
       worst[c] = std::max(worst[c], std::abs(run.at(c)[k] - ref.at(c)[r]) / scale);
+      if (!scatter.empty())
+        worst_scatter[c] = std::max(worst_scatter[c], std::abs(scatter.at(c)[r] - ref.at(c)[r]) / scale);
     }
   }
   ASSERT_FALSE(worst.empty());
   for (const auto &[c, w] : worst) {
-    EXPECT_LT(w, tolerance) << c;
-    std::printf("steps %g-%g: %s largest relative difference %.2e (tolerance %.0e)\n", step.front(),
-                step.back(), c.c_str(), w, tolerance);
+    const double limit = tolerance + 3 * worst_scatter[c];
+    EXPECT_LT(w, limit) << c;
+    std::printf("steps %g-%g: %s largest relative difference %.2e (limit %.2e; uninterrupted runs "
+                "on the two rank counts: %.2e)\n",
+                step.front(), step.back(), c.c_str(), w, limit, worst_scatter[c]);
   }
 }

@@ -136,6 +136,12 @@ class MomentumExchange {
   // of depositing the spheres again, whose order the checkpoint changed: so the next sampling
   // is bit-identical to the uninterrupted run's.
   PetscErrorCode restore_fluid_fraction(Vec fluid_fraction);
+  // Checkpoint: this rank's table of the last fluid step's mean velocities by body id (the next
+  // step's v_ref), as words id, vx, vy, vz per sphere; restore takes it back (restarts on the
+  // same rank count; otherwise it stays empty and v_ref falls back to the sampled velocity, as
+  // for a sphere new on a rank).
+  std::vector<PetscReal> mean_velocity_words() const;
+  void restore_mean_velocity_words(std::span<const PetscReal> words);
   // Step 2. `velocity_local` (dof 3, vector_dm) and `pressure_local` (layout.dm) are ghosted
   // local vectors with up-to-date ghosts; `velocities` the spheres' current velocities.
   PetscErrorCode sample_fluid(const SphereView &spheres, std::span<const Vec3> velocities,

@@ -38,13 +38,16 @@ struct DemState {
 std::string grading_signature(const dem::Insertion &insertion);
 
 // Collective: writes group /dem; `scene_counters` (the same on every rank) are stored after
-// the insertion and removal counters.
-PetscErrorCode save_dem(PetscViewer hdf5, DemState state, std::span<const PetscReal> scene_counters);
+// the insertion and removal counters, `scene_rank_words` (this rank's) with the rank states.
+PetscErrorCode save_dem(PetscViewer hdf5, DemState state, std::span<const PetscReal> scene_counters,
+                        std::span<const PetscReal> scene_rank_words = {});
 // Collective: replaces the bodies set-up made by the checkpoint's, restores the insertion and
 // removal states, rebuilds the halo and marks the forces as restored; `scene_counters` gets the
 // scene's counters back, whose number must be `expected_scene_counters` (else the checkpoint is
 // refused with a message).
+// `scene_rank_words` (if given) gets this rank's words back on the same rank count, else none.
 PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, DemState state,
-                        std::size_t expected_scene_counters, std::vector<PetscReal> *scene_counters);
+                        std::size_t expected_scene_counters, std::vector<PetscReal> *scene_counters,
+                        std::vector<PetscReal> *scene_rank_words = nullptr);
 
 }  // namespace talus::parallel

@@ -40,9 +40,10 @@
 // fields.xmf (FluidBox), coupling.xmf (fluid_fraction, momentum_source, drag_coefficient),
 // spheres.xmf and bodies.xmf. Checkpoints: the fluid (FluidBox, /flow), the DEM state
 // (parallel/dem_checkpoint.hpp, /dem) with the box's counters (bodies placed, the body count of
-// the last fluid-fraction update, steps) and the case's (case_counters); on restart the
-// coupling's fluid fraction is the checkpointed eps^{n+1}, so a continued run on the same rank
-// count is bit-identical (tests/cases/restart.cmake). Log stages
+// the last fluid-fraction update, steps) and the case's (case_counters), and per rank the
+// coupling's table of the last step's mean sphere velocities (MomentumExchange::
+// mean_velocity_words); on restart the coupling's fluid fraction is the checkpointed eps^{n+1},
+// so a continued run on the same rank count is bit-identical (tests/cases/restart.cmake). Log stages
 // Fluid, DEM, Coupling around the parts of a step.
 //
 // How a scene derives from it (src/scene/<name>.cpp, one line in scene_list.def):
