@@ -310,8 +310,27 @@ PetscErrorCode Insertion::insert(ParticleStore *store, const Box &region, PetscI
   const PetscReal cell = 4.0 * std::max(min_sphere_radius_, max_sphere_radius_ / 8.0);
   const auto &spheres = store->spheres();
   OverlapGrid existing(reach, cell), batch(reach, cell);
+  // The shifts by whole periods that may bring a sphere near the region (only 0 when nothing
+  // is periodic).
+  std::vector<Vec3> shifts;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const int n[3] = {i, j, k};
+        bool allowed = true;
+        for (int a = 0; a < 3; ++a) allowed = allowed && (n[a] == 0 || periodic_[a]);
+        if (allowed && (i || j || k)) shifts.push_back(Vec3(i * period_[0], j * period_[1], k * period_[2]));
+      }
+  // A sphere's periodic images that reach the region.
+  auto add_images = [&](OverlapGrid &grid, const Vec3 &x, PetscReal r) {
+    bool added = false;
+    for (const Vec3 &shift : shifts)
+      if (reach.contains(x + shift)) grid.add(x + shift, r), added = true;
+    return added;
+  };
   int any_existing = 0;
   for (PetscInt i = 0; i < store->owned_spheres(); ++i) {
+    if (add_images(existing, spheres.position[i], spheres.radius[i])) any_existing = 1;
     if (!reach.contains(spheres.position[i])) continue;
     existing.add(spheres.position[i], spheres.radius[i]);
     any_existing = 1;
@@ -422,8 +441,11 @@ PetscErrorCode Insertion::insert(ParticleStore *store, const Box &region, PetscI
       attempts_per_body += 0.05 * (found + 1 - attempts_per_body);
       const BodyTemplate &t = store->body_template(shape_templates_[p.shape]);
       const Eigen::Matrix3d rotation = q.toRotationMatrix();
-      for (std::size_t s = 0; s < t.sphere_count(); ++s)
-        batch.add(x + p.d * (rotation * t.sphere_offsets[s]), p.d * t.sphere_radii[s]);
+      for (std::size_t s = 0; s < t.sphere_count(); ++s) {
+        const Vec3 centre = x + p.d * (rotation * t.sphere_offsets[s]);
+        batch.add(centre, p.d * t.sphere_radii[s]);
+        add_images(batch, centre, p.d * t.sphere_radii[s]);
+      }
       const std::int32_t cls = plan[head];
       NewBody nb;
       nb.id = next_id_++;

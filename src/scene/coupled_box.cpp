@@ -103,6 +103,8 @@ PetscErrorCode CoupledBox::initial_state() {
   insertion_.set_owner(
       [this](const dem::Vec3 &x) { return decomposition_.owner(x) == decomposition_.rank(); });
   // Along periodic axes bodies may stand beyond the box between migrations (which wrap them).
+  insertion_.set_periodic({grid_.periodic(0), grid_.periodic(1), grid_.periodic(2)},
+                          dem::Box{origin, origin + length});
   dem::Box domain{origin, origin + length};
   for (int d = 0; d < 3; ++d)
     if (grid_.periodic(d)) domain.lo[d] = -PETSC_MAX_REAL, domain.hi[d] = PETSC_MAX_REAL;

@@ -135,6 +135,7 @@ class PourScene final : public Scene {
     auto &particles = dem_.particles();
     PetscCall(insertion_.setup(ctx.comm, &particles, body_material,
                                dem_.materials().material(body_material).density));
+    insertion_.set_periodic({(bool)periodic_x_, false, false}, domain_);
     // Along a periodic x, bodies are anywhere between two halo rebuilds (they wrap at them).
     Box may_be = domain_;
     if (periodic_x_) may_be.lo.x() = -PETSC_MAX_REAL, may_be.hi.x() = PETSC_MAX_REAL;

@@ -6,6 +6,7 @@
 // height; bad options stop with a sentence.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <numeric>
@@ -65,6 +66,40 @@ TEST(Insertion, MonodisperseBatchHasNoOverlapsAndStaysInside) {
   EXPECT_EQ(placed, 200);
   EXPECT_LE(worst_overlap(store), 0.0);
   EXPECT_EQ(ins.inserted(), 600);
+}
+
+// Periodic in x: spheres standing 1 mm inside the low x side reach 4 mm past the high one, where
+// the batch's region (inset by a radius) ends; the batch avoids their images (without
+// set_periodic this batch overlaps them by up to 2.4 mm) and its own across the side.
+TEST(Insertion, PeriodicImagesAreAvoided) {
+  ScopedOptions o(ScopedOptions::List{{"-dem_size_diameters", "0.01"}});
+  talus::dem::ParticleStore store;
+  talus::dem::Insertion ins;
+  ASSERT_EQ(ins.setup(PETSC_COMM_WORLD, &store, 0, 2650.0), 0);
+  const Box domain{Vec3(0, 0, 0), Vec3(0.05, 0.1, 0.1)};
+  ins.set_periodic({true, false, false}, domain);
+  talus::dem::NewBody b;
+  b.diameter = 0.01;
+  b.density = 2650.0;
+  for (int j = 0; j < 10; ++j)
+    for (int k = 0; k < 10; ++k) {
+      b.id = 1000000 + 10 * j + k;
+      b.position = Vec3(0.001, 0.005 + 0.0101 * j, 0.005 + 0.0101 * k);
+      ASSERT_EQ(store.add_body(b), 0);
+    }
+  PetscInt placed = 0;
+  ASSERT_EQ(ins.insert(&store, domain, 100, Vec3::Zero(), &placed), 0);
+  EXPECT_EQ(placed, 100);
+  // Nearest images along x only: the box is 5 cm long, two diameters.
+  const auto &sp = store.spheres();
+  double worst = -1;
+  for (std::size_t i = 0; i < sp.size(); ++i)
+    for (std::size_t m = i + 1; m < sp.size(); ++m) {
+      Vec3 d = sp.position[i] - sp.position[m];
+      d.x() -= 0.05 * std::round(d.x() / 0.05);
+      worst = std::max(worst, sp.radius[i] + sp.radius[m] - d.norm());
+    }
+  EXPECT_LE(worst, 0.0) << "largest overlap across the periodic side (m)";
 }
 
 TEST(Insertion, GradingCurveShapesAndOrientations) {

@@ -41,11 +41,15 @@
 //   -dem_feed_rate R                   bodies per second through -dem_feed_box (0: no feed)
 //   -dem_feed_box ..., -dem_feed_velocity ...
 //   -dem_freeze_below z, -dem_freeze_time t   freeze bodies whose centre is below z at time t
+// Periodic axes (set_periodic): a candidate is also tested against the periodic images of the
+// spheres already there and of the bodies placed before it in its batch, so no body overlaps
+// another across a periodic side.
 // Tests: tests/unit/insertion_test.cpp (no overlaps, grading, orientations, seed and state
-// round trip, feed rate, freezing, bad options), the pour case (tests/cases/pour.cmake).
+// round trip, feed rate, freezing, bad options, periodic images), the pour case (tests/cases/pour.cmake).
 #pragma once
 #include <petscsys.h>
 
+#include <array>
 #include <functional>
 #include <span>
 #include <string>
@@ -105,6 +109,11 @@ class Insertion {
 
   // A rank keeps the new bodies for which owns(position) is true (exactly one rank must).
   void set_owner(std::function<bool(const Vec3 &)> owns) { owns_ = std::move(owns); }
+  // Periodic axes of the domain, whose box spans one period along each. Default: none.
+  void set_periodic(const std::array<bool, 3> &periodic, const Box &domain) {
+    periodic_ = periodic;
+    period_ = domain.hi - domain.lo;
+  }
 
   PetscInt inserted() const { return inserted_; }       // bodies placed so far (global)
   PetscReal feed_pending() const { return feed_owed_; }  // feed bodies owed but not yet placed
@@ -158,6 +167,8 @@ class Insertion {
 
   Random random_;
   std::function<bool(const Vec3 &)> owns_;
+  std::array<bool, 3> periodic_{false, false, false};
+  Vec3 period_ = Vec3::Zero();
   std::int64_t next_id_ = 0;
   PetscInt inserted_ = 0;
 };
