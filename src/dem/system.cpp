@@ -77,112 +77,67 @@ PetscErrorCode DemSystem::refresh_neighbors() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-std::size_t DemSystem::gather_pairs(std::size_t begin, std::size_t end, bool rolling) {
+// Copies the contact's geometry into batch entry n (the rolling inputs only when a rolling
+// model reads them).
+void DemSystem::batch_entry(std::size_t n, const ContactGeometry &c, const PairProperties &pair,
+                            const ContactHistory &history, PetscInt candidate, PetscReal radius_i,
+                            PetscReal radius_j, bool rolling) {
+  geometry_[n] = c;
+  batch_.normal[n] = c.normal;
+  batch_.overlap[n] = c.overlap;
+  batch_.velocity[n] = c.velocity;
+  batch_.effective_radius[n] = c.effective_radius;
+  batch_.effective_mass[n] = c.effective_mass;
+  batch_.pair[n] = &pair;
+  batch_.history[n] = history;
+  candidate_[n] = candidate;
+  if (!rolling) return;
   const Bodies &b = particles_.bodies();
-  const Spheres &s = particles_.spheres();
+  batch_.omega_i[n] = b.angular_velocity[c.body_i];
+  batch_.omega_j[n] = c.body_j < 0 ? Vec3::Zero() : b.angular_velocity[c.body_j];
+  batch_.radius_i[n] = radius_i;
+  batch_.radius_j[n] = radius_j;
+  // I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2)); a wall (radius_j = 0) leaves 1.4 m_i r_i^2.
+  auto inverse_mass = [&](PetscInt body) { return (b.flags[body] & kFrozen) ? 0.0 : 1.0 / b.mass[body]; };
+  batch_.rolling_inertia[n] =
+      c.body_j < 0 ? 1.4 * b.mass[c.body_i] * radius_i * radius_i
+                   : 1.4 * radius_i * radius_i * radius_j * radius_j /
+                         (inverse_mass(c.body_i) * radius_j * radius_j + inverse_mass(c.body_j) * radius_i * radius_i);
+  batch_.torque_i[n].setZero();
+  batch_.torque_j[n].setZero();
+}
+
+std::size_t DemSystem::gather_pairs(std::size_t begin, std::size_t end, bool rolling) {
+  const ContactColumns columns(particles_);
   NeighborList &nl = neighbors_;
-  // Raw column pointers: the loop touches some twenty columns, and the compiler keeps locals
-  // in registers where it would reload the vectors' data pointers from the objects.
-  const Vec3 *xs = s.position.data(), *xb = b.position.data(), *vb = b.velocity.data();
-  const Vec3 *wb = b.angular_velocity.data();
-  const PetscReal *rs = s.radius.data(), *mass = b.mass.data();
-  const PetscInt *body_of = s.body.data(), *first = nl.first.data(), *second = nl.second.data();
-  const std::int32_t *material = s.material.data();
-  const std::uint8_t *flags = b.flags.data();
-  ContactHistory *pair_history = nl.pair_history.data();
-  Vec3 *normal = batch_.normal.data(), *velocity = batch_.velocity.data();
-  Vec3 *lever_i = lever_i_.data(), *lever_j = lever_j_.data();
-  PetscReal *overlap = batch_.overlap.data(), *radius = batch_.effective_radius.data();
-  PetscReal *meff = batch_.effective_mass.data();
-  const PairProperties **pair = batch_.pair.data();
-  ContactHistory *history = batch_.history.data();
-  PetscInt *candidate = candidate_.data(), *body_i = body_i_.data(), *body_j = body_j_.data();
-  // Infinite mass for frozen bodies: the other body sees a fixed obstacle (the list holds no
-  // pair of two frozen bodies).
-  auto inverse_mass = [&](PetscInt body) { return (flags[body] & kFrozen) ? 0.0 : 1.0 / mass[body]; };
-  auto reduced_mass = [&](PetscInt bi, PetscInt bj) {
-    if (flags[bi] & kFrozen) return mass[bj];
-    if (flags[bj] & kFrozen) return mass[bi];
-    return mass[bi] * mass[bj] / (mass[bi] + mass[bj]);
-  };
+  ContactGeometry c;
   std::size_t n = 0;
   for (std::size_t k = begin; k < end; ++k) {
-    const PetscInt i = first[k], j = second[k];
-    const Vec3 d = xs[i] - xs[j];
-    const PetscReal ri = rs[i], rj = rs[j], reach = ri + rj;
-    const PetscReal dist2 = d.squaredNorm();
-    if (dist2 >= reach * reach) {
-      pair_history[k] = ContactHistory{};
+    const PetscInt i = nl.first[k], j = nl.second[k];
+    if (!columns.pair(i, j, &c)) {
+      nl.pair_history[k] = ContactHistory{};
       continue;
     }
-    // Divisions are slow: the normal takes one (not three), the reduced mass one (not three).
-    const PetscReal dist = std::sqrt(dist2), gap = reach - dist;
-    const PetscInt bi = body_of[i], bj = body_of[j];
-    const Vec3 nk = d * (1.0 / dist);
-    const Vec3 c = xs[i] - (ri - 0.5 * gap) * nk;
-    lever_i[n] = c - xb[bi];
-    lever_j[n] = c - xb[bj];
-    normal[n] = nk;
-    overlap[n] = gap;
-    velocity[n] = vb[bi] + wb[bi].cross(lever_i[n]) - vb[bj] - wb[bj].cross(lever_j[n]);
-    radius[n] = ri * rj / reach;
-    meff[n] = reduced_mass(bi, bj);
-    if (rolling) {
-      const PetscReal inv_i = inverse_mass(bi), inv_j = inverse_mass(bj);
-      batch_.omega_i[n] = wb[bi];
-      batch_.omega_j[n] = wb[bj];
-      batch_.radius_i[n] = ri;
-      batch_.radius_j[n] = rj;
-      // I_r = 1 / (1/(1.4 m_i r_i^2) + 1/(1.4 m_j r_j^2))
-      batch_.rolling_inertia[n] = 1.4 * ri * ri * rj * rj / (inv_i * rj * rj + inv_j * ri * ri);
-      batch_.torque_i[n].setZero();
-      batch_.torque_j[n].setZero();
-    }
-    pair[n] = &materials_.pair(material[i], material[j]);
-    history[n] = pair_history[k];
-    candidate[n] = static_cast<PetscInt>(k);
-    body_i[n] = bi;
-    body_j[n] = bj;
-    ++n;
+    batch_entry(n++, c, materials_.pair(columns.material[i], columns.material[j]), nl.pair_history[k],
+                static_cast<PetscInt>(k), columns.radius[i], columns.radius[j], rolling);
   }
   return n;
 }
 
 std::size_t DemSystem::gather_walls(std::size_t begin, std::size_t end, bool rolling) {
-  const Bodies &b = particles_.bodies();
-  const Spheres &s = particles_.spheres();
+  const ContactColumns columns(particles_);
   NeighborList &nl = neighbors_;
-  WallContact wc;
+  ContactGeometry c;
   std::size_t n = 0;
   for (std::size_t k = begin; k < end; ++k) {
     const PetscInt i = nl.wall_sphere[k];
     const Wall &w = *walls_[nl.wall_index[k]];
-    if (!w.touch(s.position[i], s.radius[i], 0.0, &wc) || wc.overlap <= 0) {
+    if (!columns.wall(w, i, &c)) {
       nl.wall_history[k] = ContactHistory{};
       continue;
     }
-    const PetscInt bi = s.body[i];
-    lever_i_[n] = wc.point - b.position[bi];
-    batch_.normal[n] = wc.normal;
-    batch_.overlap[n] = wc.overlap;
-    batch_.velocity[n] = b.velocity[bi] + b.angular_velocity[bi].cross(lever_i_[n]) - w.velocity_at(wc.point);
-    batch_.effective_radius[n] = s.radius[i];
-    batch_.effective_mass[n] = b.mass[bi];
-    if (rolling) {
-      batch_.omega_i[n] = b.angular_velocity[bi];
-      batch_.omega_j[n].setZero();
-      batch_.radius_i[n] = s.radius[i];
-      batch_.radius_j[n] = 0.0;
-      batch_.rolling_inertia[n] = 1.4 * b.mass[bi] * s.radius[i] * s.radius[i];
-      batch_.torque_i[n].setZero();
-      batch_.torque_j[n].setZero();
-    }
-    batch_.pair[n] = &materials_.pair(s.material[i], w.material());
-    batch_.history[n] = nl.wall_history[k];
-    candidate_[n] = static_cast<PetscInt>(k);
-    body_i_[n] = bi;
-    body_j_[n] = -1;
-    ++n;
+    batch_entry(n++, c, materials_.pair(columns.material[i], w.material()), nl.wall_history[k],
+                static_cast<PetscInt>(k), columns.radius[i], 0.0, rolling);
   }
   return n;
 }
@@ -192,26 +147,13 @@ void DemSystem::apply_contacts(std::size_t n, bool walls, bool rolling, PetscRea
   contact_->compute(batch_, dt);
   cohesion_->compute(batch_);
   rolling_->compute(batch_, dt);
-  Bodies &b = particles_.bodies();
-  Vec3 *force = b.force.data(), *torque = b.torque.data();
-  const Vec3 *fc = batch_.force.data(), *lever_i = lever_i_.data(), *lever_j = lever_j_.data();
-  const PetscReal *fn = batch_.normal_force.data(), *overlap = batch_.overlap.data();
-  const ContactHistory *history = batch_.history.data();
+  const ContactColumns columns(particles_);
   ContactHistory *kept = walls ? neighbors_.wall_history.data() : neighbors_.pair_history.data();
   (walls ? stats_.wall_contacts : stats_.sphere_contacts) += static_cast<PetscInt>(n);
   for (std::size_t c = 0; c < n; ++c) {
-    const Vec3 &f = fc[c];
-    stats_.max_overlap = std::max(stats_.max_overlap, overlap[c]);
-    stats_.max_normal_force = std::max(stats_.max_normal_force, fn[c]);
-    const PetscInt bi = body_i_[c];
-    force[bi] += f;
-    torque[bi] += rolling ? Vec3(lever_i[c].cross(f) + batch_.torque_i[c]) : lever_i[c].cross(f);
-    if (!walls) {
-      const PetscInt bj = body_j_[c];
-      force[bj] -= f;
-      torque[bj] += rolling ? Vec3(lever_j[c].cross(-f) + batch_.torque_j[c]) : lever_j[c].cross(-f);
-    }
-    kept[candidate_[c]] = history[c];
+    columns.apply(geometry_[c], batch_.force[c], batch_.normal_force[c],
+                  rolling ? &batch_.torque_i[c] : nullptr, rolling ? &batch_.torque_j[c] : nullptr, &stats_);
+    kept[candidate_[c]] = batch_.history[c];
   }
 }
 
@@ -220,18 +162,24 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   PetscCall(refresh_neighbors());
   PetscCall(PetscLogEventBegin(contact_event_, 0, 0, 0, 0));
   particles_.zero_forces();
-  // Room for a whole chunk; the batch keeps its storage between steps.
-  batch_.resize(kContactChunk);
-  for (auto *v : {&lever_i_, &lever_j_}) v->resize(kContactChunk);
-  for (auto *v : {&candidate_, &body_i_, &body_j_}) v->resize(kContactChunk);
+  stats_ = ContactStats{};
   // Without rolling resistance no model reads the rolling inputs or writes torque_i/torque_j.
   const bool rolling = rolling_->adds_torque();
-  stats_ = ContactStats{};
-  const std::size_t npairs = neighbors_.first.size(), nwalls = neighbors_.wall_sphere.size();
-  for (std::size_t k = 0; k < npairs; k += kContactChunk)
-    apply_contacts(gather_pairs(k, std::min(npairs, k + kContactChunk), rolling), false, rolling, dt);
-  for (std::size_t k = 0; k < nwalls; k += kContactChunk)
-    apply_contacts(gather_walls(k, std::min(nwalls, k + kContactChunk), rolling), true, rolling, dt);
+  if (!rolling && !cohesion_->adds_force()) {
+    // The law is the only stage: no batch (contact_pass.hpp).
+    ContactPass pass{ContactColumns(particles_), neighbors_, walls_, materials_, stats_};
+    contact_->fused_pass(pass, dt);
+  } else {
+    // Room for a whole chunk; the batch keeps its storage between steps.
+    batch_.resize(kContactChunk);
+    geometry_.resize(kContactChunk);
+    candidate_.resize(kContactChunk);
+    const std::size_t npairs = neighbors_.first.size(), nwalls = neighbors_.wall_sphere.size();
+    for (std::size_t k = 0; k < npairs; k += kContactChunk)
+      apply_contacts(gather_pairs(k, std::min(npairs, k + kContactChunk), rolling), false, rolling, dt);
+    for (std::size_t k = 0; k < nwalls; k += kContactChunk)
+      apply_contacts(gather_walls(k, std::min(nwalls, k + kContactChunk), rolling), true, rolling, dt);
+  }
   forces_ready_ = true;
   PetscCall(PetscLogFlops(120.0 * (stats_.sphere_contacts + stats_.wall_contacts)));
   PetscCall(PetscLogEventEnd(contact_event_, 0, 0, 0, 0));

@@ -6,6 +6,8 @@
 //    5/7 mu_r g (within 1 %): m a = F_t, I a / R = -F_t R - mu_r m g R;
 //  - without damping or friction, spheres bouncing in a box keep their energy (kinetic +
 //    potential at contact-free instants) to 1e-6 relative over many collisions (observed 6e-8);
+//  - the fused contact pass (no rolling, no cohesion) and the batched one (a cohesion of zero
+//    strength) move spheres and clumps bit for bit alike;
 //  - a step above the contact-time limit is refused, naming the option that overrides it;
 //  - with the EPSD rolling model the same rolling sphere decelerates at the rate of its plastic
 //    limit torque mu_r R F_n, 5/7 mu_r g (within 1 %), and then stays at rest (no dithering);
@@ -237,6 +239,61 @@ TEST(DemSystem, SortingBodiesInMemoryLeavesTheMotionUnchanged) {
               builds_sorted);
   EXPECT_GT(builds_sorted, 5);
   EXPECT_LT(worst, 1e-9);
+}
+
+// Without rolling resistance and cohesion the contact pass is the law's fused loop
+// (include/talus/dem/contact_pass.hpp); with a cohesion model it goes through the batch. Both
+// use the same per-contact pieces in the same order, so a cohesion of zero strength leaves
+// the motion bit for bit the same: spheres and square clumps (lever arms, torques) with
+// friction and damping in an open box, for both contact laws, over 3000 steps.
+TEST(DemSystem, FusedContactPassMatchesBatch) {
+  struct State {
+    std::vector<Vec3> x, v, w;
+  };
+  auto run = [](const std::string &law, const std::string &cohesion, State *out) {
+    DemSystem dem;
+    ASSERT_EQ(setup_system(&dem, with(kSoftGlass, {"-dem_contact_model " + law, "-dem_restitution 0.5",
+                                                   "-dem_friction 0.5", "-dem_cohesion_model " + cohesion,
+                                                   "-dem_cohesion_energy_density 0"})), 0);
+    add_open_box(&dem, 0.05);
+    const std::int32_t block = dem.particles().add_template(square_block());
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int i = 0; i < 48; ++i) {
+      NewBody nb;
+      nb.id = i;
+      nb.template_index = i % 6 == 0 ? block : 0;
+      nb.diameter = nb.template_index == block ? 0.016 : 0.008;
+      nb.density = 2500;
+      nb.position = Vec3(0.01 + 0.01 * (i % 4), 0.01 + 0.01 * ((i / 4) % 4), 0.008 + 0.01 * (i / 16));
+      nb.velocity = Vec3(u(rng), u(rng), u(rng));
+      nb.angular_velocity = 50 * Vec3(u(rng), u(rng), u(rng));
+      ASSERT_EQ(dem.particles().add_body(nb), 0);
+    }
+    int contacts = 0;
+    for (int s = 0; s < 3000; ++s) {
+      ASSERT_EQ(dem.step(2e-6), 0);
+      contacts += dem.contact_stats().sphere_contacts + dem.contact_stats().wall_contacts;
+    }
+    EXPECT_GT(contacts, 1000);
+    const Bodies &b = dem.particles().bodies();
+    out->x.assign(48, Vec3::Zero()), out->v = out->x, out->w = out->x;
+    for (PetscInt i = 0; i < dem.particles().owned_bodies(); ++i) {
+      out->x[b.id[i]] = b.position[i];
+      out->v[b.id[i]] = b.velocity[i];
+      out->w[b.id[i]] = b.angular_velocity[i];
+    }
+  };
+  for (const std::string law : {"hertz_mindlin", "linear_spring_dashpot"}) {
+    State fused, batch;
+    run(law, "none", &fused);
+    run(law, "linear", &batch);
+    for (int i = 0; i < 48; ++i) {
+      EXPECT_EQ(fused.x[i], batch.x[i]) << law << " body " << i;
+      EXPECT_EQ(fused.v[i], batch.v[i]) << law << " body " << i;
+      EXPECT_EQ(fused.w[i], batch.w[i]) << law << " body " << i;
+    }
+  }
 }
 
 TEST(DemSystem, StepAboveContactTimeIsRefusedWithTheOverride) {

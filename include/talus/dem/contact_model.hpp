@@ -66,6 +66,21 @@ struct ContactBatch {
   std::size_t count_ = 0;
 };
 
+// One contact as a contact law sees it (the inputs of a batch entry) and what the law returns
+// for it (the outputs besides the history); see ContactLaw in contact_pass.hpp.
+struct ContactInput {
+  const Vec3 &normal;
+  PetscReal overlap;
+  const Vec3 &velocity;
+  PetscReal effective_radius, effective_mass;
+};
+struct ContactOutput {
+  Vec3 force;
+  PetscReal normal_force, normal_stiffness;
+};
+
+struct ContactPass;  // contact_pass.hpp
+
 // Normal and tangential force law with the Coulomb limit.
 class ContactModel {
  public:
@@ -73,6 +88,9 @@ class ContactModel {
   virtual PetscErrorCode set_from_options(MPI_Comm comm) { return PETSC_SUCCESS; }
   // Sets force (normal + tangential), normal_force, normal_stiffness and history.tangential of every contact.
   virtual void compute(ContactBatch &batch, PetscReal dt) const = 0;
+  // The whole contact pass in one loop (gather, law, application), for runs without rolling
+  // resistance and cohesion: the same forces as compute() on the batch (contact_pass.hpp).
+  virtual void fused_pass(ContactPass &pass, PetscReal dt) const = 0;
   // Duration of a head-on impact at relative speed `speed` for this pair, effective radius
   // and mass: what limits the time step (Hertz time for Hertzian laws, half the damped period
   // for linear springs).
@@ -102,6 +120,9 @@ class CohesionModel {
   virtual ~CohesionModel() = default;
   virtual PetscErrorCode set_from_options(MPI_Comm comm) { return PETSC_SUCCESS; }
   virtual void compute(ContactBatch &batch) const = 0;
+  // False for a model that never adds a force (none): the contact pass may then skip the
+  // batch (ContactModel::fused_pass).
+  virtual bool adds_force() const { return true; }
 };
 
 using ContactModelRegistry = Registry<ContactModel>;

@@ -33,6 +33,7 @@
 
 #include "talus/core/petsc_compat.hpp"
 #include "talus/dem/contact_model.hpp"
+#include "talus/dem/contact_pass.hpp"
 #include "talus/dem/history_attachment.hpp"
 #include "talus/dem/materials.hpp"
 #include "talus/dem/neighbor_list.hpp"
@@ -40,12 +41,6 @@
 #include "talus/dem/walls.hpp"
 
 namespace talus::dem {
-
-// What the last force evaluation found.
-struct ContactStats {
-  PetscInt sphere_contacts = 0, wall_contacts = 0;
-  PetscReal max_overlap = 0.0, max_normal_force = 0.0;
-};
 
 struct StepLimitInfo {
   PetscReal dt = PETSC_MAX_REAL;  // the safe limit
@@ -116,14 +111,18 @@ class DemSystem {
 
  private:
   PetscErrorCode refresh_neighbors();
-  // The contact pass works through the candidates in chunks of kContactChunk: gather the
-  // touching ones of a chunk into the batch, run the models on it, apply its forces. The
-  // batch (some 200 bytes a contact) then stays in the first-level caches instead of
-  // streaming megabytes through memory, and the forces are summed in candidate order as an
-  // unchunked pass would. gather_* return the number of contacts gathered.
+  // With rolling resistance or cohesion the contact pass works through the candidates in
+  // chunks of kContactChunk: gather the touching ones of a chunk into the batch, run the
+  // models on it, apply its forces. The batch (some 200 bytes a contact) then stays in the
+  // first-level caches instead of streaming megabytes through memory, and the forces are
+  // summed in candidate order as an unchunked (or the fused) pass would. gather_* return the
+  // number of contacts gathered. Without them the law's fused pass runs instead.
   static constexpr std::size_t kContactChunk = 256;
   std::size_t gather_pairs(std::size_t begin, std::size_t end, bool rolling);
   std::size_t gather_walls(std::size_t begin, std::size_t end, bool rolling);
+  void batch_entry(std::size_t n, const ContactGeometry &c, const PairProperties &pair,
+                   const ContactHistory &history, PetscInt candidate, PetscReal radius_i,
+                   PetscReal radius_j, bool rolling);
   void apply_contacts(std::size_t n, bool walls, bool rolling, PetscReal dt);
   // Orders the owned bodies by cell (ghosts are cleared: call only when every list rebuilds).
   PetscErrorCode sort_bodies();
@@ -148,10 +147,10 @@ class DemSystem {
   Kick velocity_kick_;
   PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;
-  // Parallel to batch_: contact point minus each body's centre (the torque's lever arms).
-  std::vector<Vec3> lever_i_, lever_j_;
-  std::vector<PetscInt> candidate_;   // batch entry -> candidate index (pair or wall list)
-  std::vector<PetscInt> body_i_, body_j_;  // batch entry -> the two bodies (-1: a wall)
+  // Parallel to batch_: each entry's geometry (bodies, lever arms) and candidate index (pair
+  // or wall list).
+  std::vector<ContactGeometry> geometry_;
+  std::vector<PetscInt> candidate_;
   ContactStats stats_;
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   PetscReal skin_fraction_ = 0.5;

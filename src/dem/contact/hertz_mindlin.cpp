@@ -15,7 +15,7 @@
 // restitution) and the impact case (Chung & Ooi 2011, Test 4).
 #include <cmath>
 
-#include "talus/dem/contact_model.hpp"
+#include "talus/dem/contact_pass.hpp"
 
 namespace talus::dem {
 
@@ -27,39 +27,34 @@ PetscReal beta_of(PetscReal restitution) {
   return l / std::sqrt(l * l + M_PI * M_PI);
 }
 
-class HertzMindlin final : public ContactModel {
+class HertzMindlin final : public ContactLaw<HertzMindlin> {
  public:
-  void compute(ContactBatch &b, PetscReal dt) const override {
-    const PetscReal damping_factor = 2.0 * std::sqrt(5.0 / 6.0);
-    // Contacts of one material pair share beta: 2 sqrt(5/6) beta recomputed only when the
-    // pair changes.
-    // sqrt(S_t m*) = sqrt(S_n m*) sqrt(4 G*/E*) saves a square root per contact.
-    const PairProperties *last = nullptr;
-    PetscReal damping = 0.0, shear_root = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k) {
-      const PairProperties &p = *b.pair[k];
-      if (&p != last) {
-        damping = damping_factor * beta_of(p.restitution);  // <= 0
-        shear_root = std::sqrt(4.0 * p.effective_shear_modulus / p.effective_modulus);
-        last = &p;
-      }
-      const Vec3 &n = b.normal[k];
-      const PetscReal d = b.overlap[k], R = b.effective_radius[k], m = b.effective_mass[k];
-      const PetscReal vn = b.velocity[k].dot(n);
-      const Vec3 vt = b.velocity[k] - vn * n;
-      const PetscReal root = std::sqrt(R * d);
-      const PetscReal sn = 2.0 * p.effective_modulus * root;
-      const PetscReal st = 8.0 * p.effective_shear_modulus * root;
-      const PetscReal normal_root = std::sqrt(sn * m);
-      const PetscReal fn = 2.0 / 3.0 * sn * d + damping * normal_root * vn;
-      const PetscReal ct = -damping * normal_root * shear_root;
-      const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
-      const Vec3 ft = tangential_spring_force(&b.history[k].tangential, n, vt, st, ct, p.friction,
-                                              fn_repulsive, dt);
-      b.force[k] = fn * n + ft;
-      b.normal_force[k] = fn_repulsive;
-      b.normal_stiffness[k] = sn;
-    }
+  // Per material pair: 2 E* and 8 G* of eqs. (11, 13), the damping factor 2 sqrt(5/6) beta of
+  // eqs. (9, 14) and sqrt(4 G*/E*), with which sqrt(S_t m*) = sqrt(S_n m*) sqrt(4 G*/E*) saves
+  // a square root per contact.
+  struct Pair {
+    PetscReal twice_modulus, eight_shear_modulus, damping, shear_root, friction;
+  };
+  Pair prepare(const PairProperties &p) const {
+    return {2.0 * p.effective_modulus, 8.0 * p.effective_shear_modulus,
+            2.0 * std::sqrt(5.0 / 6.0) * beta_of(p.restitution),  // <= 0
+            std::sqrt(4.0 * p.effective_shear_modulus / p.effective_modulus), p.friction};
+  }
+  [[gnu::always_inline]] ContactOutput evaluate(const Pair &p, const ContactInput &c, Vec3 *tangential,
+                                                PetscReal dt) const {
+    const Vec3 &n = c.normal;
+    const PetscReal d = c.overlap;
+    const PetscReal vn = c.velocity.dot(n);
+    const Vec3 vt = c.velocity - vn * n;
+    const PetscReal root = std::sqrt(c.effective_radius * d);
+    const PetscReal sn = p.twice_modulus * root;
+    const PetscReal st = p.eight_shear_modulus * root;
+    const PetscReal normal_root = std::sqrt(sn * c.effective_mass);
+    const PetscReal fn = 2.0 / 3.0 * sn * d + p.damping * normal_root * vn;
+    const PetscReal ct = -p.damping * normal_root * p.shear_root;
+    const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
+    const Vec3 ft = tangential_spring_force(tangential, n, vt, st, ct, p.friction, fn_repulsive, dt);
+    return {fn * n + ft, fn_repulsive, sn};
   }
 
   // Hertz's duration of an elastic impact, t_H = 2.868 (m*^2 / (R* E*^2 v))^(1/5)

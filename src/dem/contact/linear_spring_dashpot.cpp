@@ -19,13 +19,13 @@
 #include <cmath>
 
 #include "talus/core/options.hpp"
-#include "talus/dem/contact_model.hpp"
+#include "talus/dem/contact_pass.hpp"
 
 namespace talus::dem {
 
 namespace {
 
-class LinearSpringDashpot final : public ContactModel {
+class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot> {
  public:
   PetscErrorCode set_from_options(MPI_Comm comm) override {
     std::string stiffness = given_stiffness_ ? "given" : "tsuji";
@@ -53,28 +53,28 @@ class LinearSpringDashpot final : public ContactModel {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  void compute(ContactBatch &b, PetscReal dt) const override {
-    // Contacts of one material pair share the damping ratio: recomputed when the pair changes.
-    const PairProperties *last = nullptr;
-    PetscReal h = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k) {
-      const PairProperties &p = *b.pair[k];
-      if (&p != last) h = damping_ratio(p), last = &p;
-      const Vec3 &n = b.normal[k];
-      const PetscReal m = b.effective_mass[k];
-      const PetscReal kn = normal_stiffness(p, b.effective_radius[k]);
-      const PetscReal s0 = 1.0 / (2.0 * (1.0 + p.mean_poisson_ratio));
-      const PetscReal cn = 2.0 * h * std::sqrt(m * kn);
-      const PetscReal vn = b.velocity[k].dot(n);
-      const Vec3 vt = b.velocity[k] - vn * n;
-      const PetscReal fn = kn * b.overlap[k] - cn * vn;
-      const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
-      const Vec3 ft = tangential_spring_force(&b.history[k].tangential, n, vt, s0 * kn,
-                                              cn * std::sqrt(s0), p.friction, fn_repulsive, dt);
-      b.force[k] = fn * n + ft;
-      b.normal_force[k] = fn_repulsive;
-      b.normal_stiffness[k] = kn;
-    }
+  // Per material pair: the damping ratio h, k_s/k_n = 1/(2(1+nu)) and its square root.
+  struct Pair {
+    const PairProperties *properties;
+    PetscReal h, shear_ratio, shear_ratio_root;
+  };
+  Pair prepare(const PairProperties &p) const {
+    const PetscReal s0 = 1.0 / (2.0 * (1.0 + p.mean_poisson_ratio));
+    return {&p, damping_ratio(p), s0, std::sqrt(s0)};
+  }
+  [[gnu::always_inline]] ContactOutput evaluate(const Pair &p, const ContactInput &c, Vec3 *tangential,
+                                                PetscReal dt) const {
+    const Vec3 &n = c.normal;
+    const PetscReal m = c.effective_mass;
+    const PetscReal kn = normal_stiffness(*p.properties, c.effective_radius);
+    const PetscReal cn = 2.0 * p.h * std::sqrt(m * kn);
+    const PetscReal vn = c.velocity.dot(n);
+    const Vec3 vt = c.velocity - vn * n;
+    const PetscReal fn = kn * c.overlap - cn * vn;
+    const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
+    const Vec3 ft = tangential_spring_force(tangential, n, vt, p.shear_ratio * kn, cn * p.shear_ratio_root,
+                                            p.properties->friction, fn_repulsive, dt);
+    return {fn * n + ft, fn_repulsive, kn};
   }
 
   // Half the damped period pi / (omega_0 sqrt(1 - h^2)): independent of the speed.

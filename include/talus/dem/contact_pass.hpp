@@ -1,0 +1,200 @@
+// The per-contact pieces of the DEM contact pass (DemSystem::compute_forces) and the fused pass.
+//
+// A contact pass finds the touching candidates of the neighbour list, evaluates the contact law
+// and adds forces and torques to the bodies. With rolling resistance or cohesion it goes through
+// the batch (ContactBatch: gather a chunk, run the three model families on it, apply), because
+// those models are separate batched stages. Without them (rolling none, cohesion none: the pour
+// benchmark and most scenes) the law is the only stage, and the fused pass does all three in one
+// loop over the candidates, keeping each contact in registers instead of writing some twenty
+// columns of the batch and reading them back (callgrind, small pour: 22 % fewer instructions
+// in the contact pass). Both passes use the same inline pieces below (geometry, law,
+// application) in the same candidate order, so their forces are bit-identical;
+// tests/unit/dem_system_test.cpp checks it (FusedContactPassMatchesBatch).
+//
+// Contact laws provide the per-contact evaluation once, as
+//   struct Pair;                                           // constants of a material pair
+//   Pair prepare(const PairProperties &p) const;
+//   ContactOutput evaluate(const Pair &, const ContactInput &, Vec3 *tangential, PetscReal dt) const;
+// and derive from ContactLaw<Law>, which makes both the batched compute() and fused_pass().
+#pragma once
+#include <petscsys.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "talus/dem/contact_model.hpp"
+#include "talus/dem/neighbor_list.hpp"
+#include "talus/dem/particles.hpp"
+#include "talus/dem/walls.hpp"
+
+namespace talus::dem {
+
+// What the last force evaluation found.
+struct ContactStats {
+  PetscInt sphere_contacts = 0, wall_contacts = 0;
+  PetscReal max_overlap = 0.0, max_normal_force = 0.0;
+};
+
+// One touching contact, by the sign conventions of contact_model.hpp, with the lever arms
+// (contact point minus each body's centre) and the two bodies (body_j = -1 for a wall).
+struct ContactGeometry {
+  Vec3 normal, velocity, lever_i, lever_j;
+  PetscReal overlap, effective_radius, effective_mass;
+  PetscInt body_i, body_j;
+};
+
+// Raw columns of the particle store for the contact loops: Eigen's SSE stores may alias
+// anything, so through the vectors every store would reload every column's data pointer.
+struct ContactColumns {
+  explicit ContactColumns(ParticleStore &store)
+      : sphere_position(store.spheres().position.data()), radius(store.spheres().radius.data()),
+        body_of(store.spheres().body.data()), material(store.spheres().material.data()),
+        body_position(store.bodies().position.data()), velocity(store.bodies().velocity.data()),
+        angular_velocity(store.bodies().angular_velocity.data()), mass(store.bodies().mass.data()),
+        flags(store.bodies().flags.data()), force(store.bodies().force.data()),
+        torque(store.bodies().torque.data()) {}
+
+  // Geometry of the candidate pair (i, j); false when the spheres do not touch.
+  [[gnu::always_inline]] bool pair(PetscInt i, PetscInt j, ContactGeometry *c) const {
+    const Vec3 d = sphere_position[i] - sphere_position[j];
+    const PetscReal ri = radius[i], rj = radius[j], reach = ri + rj;
+    const PetscReal dist2 = d.squaredNorm();
+    if (dist2 >= reach * reach) return false;
+    // Divisions are slow: the normal takes one (not three), the reduced mass one (not three).
+    const PetscReal dist = std::sqrt(dist2), gap = reach - dist;
+    const PetscInt bi = body_of[i], bj = body_of[j];
+    const Vec3 nk = d * (1.0 / dist);
+    const Vec3 point = sphere_position[i] - (ri - 0.5 * gap) * nk;
+    c->lever_i = point - body_position[bi];
+    c->lever_j = point - body_position[bj];
+    c->normal = nk;
+    c->overlap = gap;
+    c->velocity = velocity[bi] + angular_velocity[bi].cross(c->lever_i) - velocity[bj] -
+                  angular_velocity[bj].cross(c->lever_j);
+    c->effective_radius = ri * rj / reach;
+    // Infinite mass for frozen bodies: the other body sees a fixed obstacle (the list holds no
+    // pair of two frozen bodies).
+    c->effective_mass = (flags[bi] & kFrozen)   ? mass[bj]
+                        : (flags[bj] & kFrozen) ? mass[bi]
+                                                : mass[bi] * mass[bj] / (mass[bi] + mass[bj]);
+    c->body_i = bi;
+    c->body_j = bj;
+    return true;
+  }
+
+  // Geometry of sphere i against wall w; false when they do not touch.
+  [[gnu::always_inline]] bool wall(const Wall &w, PetscInt i, ContactGeometry *c) const {
+    WallContact wc;
+    if (!w.touch(sphere_position[i], radius[i], 0.0, &wc) || wc.overlap <= 0) return false;
+    const PetscInt bi = body_of[i];
+    c->lever_i = wc.point - body_position[bi];
+    c->normal = wc.normal;
+    c->overlap = wc.overlap;
+    c->velocity = velocity[bi] + angular_velocity[bi].cross(c->lever_i) - w.velocity_at(wc.point);
+    c->effective_radius = radius[i];
+    c->effective_mass = mass[bi];
+    c->body_i = bi;
+    c->body_j = -1;
+    return true;
+  }
+
+  // Adds force f on body i (and -f on body j) at the contact point, plus the extra torques of
+  // a rolling model (null: none), and the contact to the statistics.
+  [[gnu::always_inline]] void apply(const ContactGeometry &c, const Vec3 &f, PetscReal normal_force,
+                                    const Vec3 *torque_i, const Vec3 *torque_j,
+                                    ContactStats *stats) const {
+    stats->max_overlap = std::max(stats->max_overlap, c.overlap);
+    stats->max_normal_force = std::max(stats->max_normal_force, normal_force);
+    force[c.body_i] += f;
+    torque[c.body_i] += torque_i ? Vec3(c.lever_i.cross(f) + *torque_i) : c.lever_i.cross(f);
+    if (c.body_j < 0) return;
+    force[c.body_j] -= f;
+    torque[c.body_j] += torque_j ? Vec3(c.lever_j.cross(-f) + *torque_j) : c.lever_j.cross(-f);
+  }
+
+  const Vec3 *sphere_position;
+  const PetscReal *radius;
+  const PetscInt *body_of;
+  const std::int32_t *material;
+  const Vec3 *body_position, *velocity, *angular_velocity;
+  const PetscReal *mass;
+  const std::uint8_t *flags;
+  Vec3 *force, *torque;
+};
+
+// Everything the fused pass reads and writes: the store's columns, the candidates with their
+// history, the walls, the material pairs and the statistics.
+struct ContactPass {
+  ContactColumns columns;
+  NeighborList &neighbors;
+  const std::vector<std::unique_ptr<Wall>> &walls;
+  const MaterialTable &materials;
+  ContactStats &stats;
+
+  // The fused loop of law `law`: sphere pairs, then walls, in candidate order (as the batch).
+  template <class Law>
+  void run(const Law &law, PetscReal dt) {
+    const PairProperties *last = nullptr;
+    typename Law::Pair constants{};
+    // The law's constants are recomputed only when the material pair changes. Inlined: as a
+    // call, its register saves and reloads cost some twenty instructions a contact.
+    auto evaluate = [&](const ContactGeometry &c, const PairProperties &p, ContactHistory *h)
+                        __attribute__((always_inline)) {
+      if (&p != last) constants = law.prepare(p), last = &p;
+      const ContactOutput out = law.evaluate(
+          constants, ContactInput{c.normal, c.overlap, c.velocity, c.effective_radius, c.effective_mass},
+          &h->tangential, dt);
+      columns.apply(c, out.force, out.normal_force, nullptr, nullptr, &stats);
+    };
+    const PetscInt *first = neighbors.first.data(), *second = neighbors.second.data();
+    ContactHistory *pair_history = neighbors.pair_history.data();
+    ContactGeometry c;
+    const std::size_t npairs = neighbors.first.size();
+    for (std::size_t k = 0; k < npairs; ++k) {
+      const PetscInt i = first[k], j = second[k];
+      if (!columns.pair(i, j, &c)) {
+        pair_history[k] = ContactHistory{};
+        continue;
+      }
+      evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_history[k]);
+      ++stats.sphere_contacts;
+    }
+    for (std::size_t k = 0; k < neighbors.wall_sphere.size(); ++k) {
+      const PetscInt i = neighbors.wall_sphere[k];
+      const Wall &w = *walls[neighbors.wall_index[k]];
+      if (!columns.wall(w, i, &c)) {
+        neighbors.wall_history[k] = ContactHistory{};
+        continue;
+      }
+      evaluate(c, materials.pair(columns.material[i], w.material()), &neighbors.wall_history[k]);
+      ++stats.wall_contacts;
+    }
+  }
+};
+
+// Base of contact laws written as one per-contact evaluation (see the top of this file): the
+// batched compute() and the fused pass both call Law::evaluate.
+template <class Law>
+class ContactLaw : public ContactModel {
+ public:
+  void compute(ContactBatch &b, PetscReal dt) const final {
+    const Law &law = static_cast<const Law &>(*this);
+    const PairProperties *last = nullptr;
+    typename Law::Pair constants{};
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      if (b.pair[k] != last) constants = law.prepare(*b.pair[k]), last = b.pair[k];
+      const ContactOutput out = law.evaluate(
+          constants, ContactInput{b.normal[k], b.overlap[k], b.velocity[k], b.effective_radius[k], b.effective_mass[k]},
+          &b.history[k].tangential, dt);
+      b.force[k] = out.force;
+      b.normal_force[k] = out.normal_force;
+      b.normal_stiffness[k] = out.normal_stiffness;
+    }
+  }
+  void fused_pass(ContactPass &pass, PetscReal dt) const final {
+    pass.run(static_cast<const Law &>(*this), dt);
+  }
+};
+
+}  // namespace talus::dem
