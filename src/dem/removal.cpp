@@ -110,7 +110,14 @@ PetscErrorCode Removal::step(ParticleStore *store, PetscReal t) {
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const auto &b = store->bodies();
   doomed_.clear();
-  for (PetscInt i = 0; i < store->owned_bodies(); ++i) {
+  // Without outlets the loop below only looks for a lost body: one branch-free scan (a
+  // non-finite centre fails it too) tells whether there is one, at half the loop's cost.
+  bool all_inside = outlets_.empty();
+  const Vec3 *centre = b.position.data(), &lo = domain_.lo, &hi = domain_.hi;
+  for (PetscInt i = 0; all_inside && i < store->owned_bodies(); ++i)
+    all_inside = (centre[i].x() >= lo.x()) & (centre[i].y() >= lo.y()) & (centre[i].z() >= lo.z()) &
+                 (centre[i].x() <= hi.x()) & (centre[i].y() <= hi.y()) & (centre[i].z() <= hi.z());
+  for (PetscInt i = 0; !all_inside && i < store->owned_bodies(); ++i) {
     const Vec3 &x = b.position[i];
     bool out = false;
     for (const Box &o : outlets_) out = out || o.contains(x);
