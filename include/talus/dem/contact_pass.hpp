@@ -37,11 +37,14 @@ struct ContactStats {
 };
 
 // One touching contact, by the sign conventions of contact_model.hpp, with the lever arms
-// (contact point minus each body's centre) and the two bodies (body_j = -1 for a wall).
+// (contact point minus each body's centre) and the two bodies (body_j = -1 for a wall). For a
+// pair of single-sphere bodies (`spheres`) the lever arms are along the normal, -arm_i n and
+// arm_j n (arm: sphere centre to contact point), and lever_i, lever_j are not set.
 struct ContactGeometry {
   Vec3 normal, velocity, lever_i, lever_j;
-  PetscReal overlap, effective_radius, effective_mass;
+  PetscReal overlap, effective_radius, effective_mass, arm_i, arm_j;
   PetscInt body_i, body_j;
+  bool spheres;
 };
 
 // Raw columns of the particle store for the contact loops: Eigen's SSE stores may alias
@@ -52,8 +55,8 @@ struct ContactColumns {
         body_of(store.spheres().body.data()), material(store.spheres().material.data()),
         body_position(store.bodies().position.data()), velocity(store.bodies().velocity.data()),
         angular_velocity(store.bodies().angular_velocity.data()), mass(store.bodies().mass.data()),
-        flags(store.bodies().flags.data()), force(store.bodies().force.data()),
-        torque(store.bodies().torque.data()) {}
+        flags(store.bodies().flags.data()), sphere_count(store.bodies().sphere_count.data()),
+        force(store.bodies().force.data()), torque(store.bodies().torque.data()) {}
 
   // Geometry of the candidate pair (i, j); false when the spheres do not touch.
   [[gnu::always_inline]] bool pair(PetscInt i, PetscInt j, ContactGeometry *c) const {
@@ -65,13 +68,26 @@ struct ContactColumns {
     const PetscReal dist = std::sqrt(dist2), gap = reach - dist;
     const PetscInt bi = body_of[i], bj = body_of[j];
     const Vec3 nk = d * (1.0 / dist);
-    const Vec3 point = sphere_position[i] - (ri - 0.5 * gap) * nk;
-    c->lever_i = point - body_position[bi];
-    c->lever_j = point - body_position[bj];
+    const PetscReal arm_i = ri - 0.5 * gap;
     c->normal = nk;
     c->overlap = gap;
-    c->velocity = velocity[bi] + angular_velocity[bi].cross(c->lever_i) - velocity[bj] -
-                  angular_velocity[bj].cross(c->lever_j);
+    // Ghost bodies have sphere_count 0 (the general case).
+    c->spheres = sphere_count[bi] == 1 && sphere_count[bj] == 1;
+    if (c->spheres) {
+      // Each sphere's centre is its body's centre of mass: with lever arms -arm_i n and
+      // arm_j n the velocity of the contact point takes one cross product instead of two
+      // (and apply() both torques one instead of two); the same up to rounding.
+      c->arm_i = arm_i;
+      c->arm_j = rj - 0.5 * gap;
+      c->velocity = velocity[bi] - velocity[bj] -
+                    (arm_i * angular_velocity[bi] + c->arm_j * angular_velocity[bj]).cross(nk);
+    } else {
+      const Vec3 point = sphere_position[i] - arm_i * nk;
+      c->lever_i = point - body_position[bi];
+      c->lever_j = point - body_position[bj];
+      c->velocity = velocity[bi] + angular_velocity[bi].cross(c->lever_i) - velocity[bj] -
+                    angular_velocity[bj].cross(c->lever_j);
+    }
     c->effective_radius = ri * rj / reach;
     // Infinite mass for frozen bodies: the other body sees a fixed obstacle (the list holds no
     // pair of two frozen bodies).
@@ -96,6 +112,7 @@ struct ContactColumns {
     c->effective_mass = mass[bi];
     c->body_i = bi;
     c->body_j = -1;
+    c->spheres = false;
     return true;
   }
 
@@ -107,6 +124,13 @@ struct ContactColumns {
     stats->max_overlap = std::max(stats->max_overlap, c.overlap);
     stats->max_normal_force = std::max(stats->max_normal_force, normal_force);
     force[c.body_i] += f;
+    if (c.spheres) {  // lever_i x f = -arm_i (n x f), lever_j x (-f) = -arm_j (n x f)
+      const Vec3 nf = c.normal.cross(f);
+      torque[c.body_i] += torque_i ? Vec3(-c.arm_i * nf + *torque_i) : Vec3(-c.arm_i * nf);
+      force[c.body_j] -= f;
+      torque[c.body_j] += torque_j ? Vec3(-c.arm_j * nf + *torque_j) : Vec3(-c.arm_j * nf);
+      return;
+    }
     torque[c.body_i] += torque_i ? Vec3(c.lever_i.cross(f) + *torque_i) : c.lever_i.cross(f);
     if (c.body_j < 0) return;
     force[c.body_j] -= f;
@@ -120,6 +144,7 @@ struct ContactColumns {
   const Vec3 *body_position, *velocity, *angular_velocity;
   const PetscReal *mass;
   const std::uint8_t *flags;
+  const std::int32_t *sphere_count;
   Vec3 *force, *torque;
 };
 
