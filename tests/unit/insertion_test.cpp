@@ -31,24 +31,33 @@ struct ScopedOptions {
   std::map<std::string, std::string> options;
 };
 
-// Largest overlap of two spheres of different bodies over all pairs (<= 0: none).
-double worst_overlap(const talus::dem::ParticleStore &s) {
+// Largest overlap of two spheres of different bodies over all pairs (<= 0: none); with
+// period_x > 0 between the nearest images along x.
+double worst_overlap(const talus::dem::ParticleStore &s, double period_x = 0) {
   const auto &sp = s.spheres();
   double worst = -1;
   for (std::size_t i = 0; i < sp.size(); ++i)
-    for (std::size_t j = i + 1; j < sp.size(); ++j)
-      if (sp.body[i] != sp.body[j])
-        worst = std::max(worst, sp.radius[i] + sp.radius[j] - (sp.position[i] - sp.position[j]).norm());
+    for (std::size_t j = i + 1; j < sp.size(); ++j) {
+      if (sp.body[i] == sp.body[j]) continue;
+      Vec3 d = sp.position[i] - sp.position[j];
+      if (period_x > 0) d.x() -= period_x * std::round(d.x() / period_x);
+      worst = std::max(worst, sp.radius[i] + sp.radius[j] - d.norm());
+    }
   return worst;
 }
 
-}  // namespace
-
-TEST(Insertion, MonodisperseBatchHasNoOverlapsAndStaysInside) {
-  ScopedOptions o(ScopedOptions::List{{"-dem_size_diameters", "0.01"}});
+// Spheres of 1 cm, density 2650.
+class MonodisperseInsertion : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_EQ(ins.setup(PETSC_COMM_WORLD, &store, 0, 2650.0), 0); }
+  ScopedOptions options{ScopedOptions::List{{"-dem_size_diameters", "0.01"}}};
   talus::dem::ParticleStore store;
   talus::dem::Insertion ins;
-  ASSERT_EQ(ins.setup(PETSC_COMM_WORLD, &store, 0, 2650.0), 0);
+};
+
+}  // namespace
+
+TEST_F(MonodisperseInsertion, BatchHasNoOverlapsAndStaysInside) {
   const Box box{Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1)};
   PetscInt placed = 0;
   ASSERT_EQ(ins.insert(&store, box, 400, Vec3::Zero(), &placed), 0);  // 21 % solids
@@ -71,11 +80,7 @@ TEST(Insertion, MonodisperseBatchHasNoOverlapsAndStaysInside) {
 // Periodic in x: spheres standing 1 mm inside the low x side reach 4 mm past the high one, where
 // the batch's region (inset by a radius) ends; the batch avoids their images (without
 // set_periodic this batch overlaps them by up to 2.4 mm) and its own across the side.
-TEST(Insertion, PeriodicImagesAreAvoided) {
-  ScopedOptions o(ScopedOptions::List{{"-dem_size_diameters", "0.01"}});
-  talus::dem::ParticleStore store;
-  talus::dem::Insertion ins;
-  ASSERT_EQ(ins.setup(PETSC_COMM_WORLD, &store, 0, 2650.0), 0);
+TEST_F(MonodisperseInsertion, PeriodicImagesAreAvoided) {
   const Box domain{Vec3(0, 0, 0), Vec3(0.05, 0.1, 0.1)};
   ins.set_periodic({true, false, false}, domain);
   talus::dem::NewBody b;
@@ -90,16 +95,7 @@ TEST(Insertion, PeriodicImagesAreAvoided) {
   PetscInt placed = 0;
   ASSERT_EQ(ins.insert(&store, domain, 100, Vec3::Zero(), &placed), 0);
   EXPECT_EQ(placed, 100);
-  // Nearest images along x only: the box is 5 cm long, two diameters.
-  const auto &sp = store.spheres();
-  double worst = -1;
-  for (std::size_t i = 0; i < sp.size(); ++i)
-    for (std::size_t m = i + 1; m < sp.size(); ++m) {
-      Vec3 d = sp.position[i] - sp.position[m];
-      d.x() -= 0.05 * std::round(d.x() / 0.05);
-      worst = std::max(worst, sp.radius[i] + sp.radius[m] - d.norm());
-    }
-  EXPECT_LE(worst, 0.0) << "largest overlap across the periodic side (m)";
+  EXPECT_LE(worst_overlap(store, 0.05), 0.0) << "largest overlap across the periodic side (m)";
 }
 
 TEST(Insertion, GradingCurveShapesAndOrientations) {
