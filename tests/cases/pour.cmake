@@ -34,6 +34,14 @@ talus_add_case(NAME pour_frozen_bed
                     -progress_interval 100000
                CHECK "PourCheck.FrozenBedHoldsStill"
                LABELS verification)
+# A heavily damped frictional bed (e = 0.05, mu = 0.6: the grains of the Couette paper 004)
+# poured for 0.2 s and left for 1.4 s comes to rest (DampedFrictionalBedComesToRest); 4 s.
+talus_add_case(NAME pour_damped_bed
+               ARGS -options_file ${TALUS_DIR}/cases/pour/pour.opts -pour_count 300
+                    -pour_width 0.05 -pour_settle_time 0.2 -t_final 1.6 -dem_friction 0.6
+                    -dem_restitution 0.05 -progress_interval 100000
+               CHECK "PourCheck.DampedFrictionalBedComesToRest"
+               LABELS verification)
 talus_add_failure_test(NAME pour_overfull
                        ARGS -options_file ${TALUS_DIR}/cases/pour/pour.opts -pour_count 5000
                             -pour_width 0.05 -dem_insert_max_attempts 5

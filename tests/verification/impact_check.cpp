@@ -163,7 +163,10 @@ void check_restitution(const ImpactSetup &s) {
 // Oblique rows: gross sliding against Coulomb impulse theory, every row against RK4. Writes
 // impact_reference.csv (psi_1, psi_2 and the rebound spin, measured and RK4) next to the case's
 // output.
-void check_oblique(const ImpactSetup &s, int min_sliding, int min_sticking) {
+// coulomb_impulse false: the gross-sliding rows are not expected to follow Coulomb impulse
+// theory (see ImpactLinearDashpotH) but to take more spin than it gives.
+void check_oblique(const ImpactSetup &s, int min_sliding, int min_sticking,
+                   bool coulomb_impulse = true) {
   auto t = table();
   const Body p = s.body();
   const Impact reference(s.law(), p, s.sphere_target);
@@ -199,8 +202,12 @@ void check_oblique(const ImpactSetup &s, int min_sliding, int min_sticking) {
       const double dvn = t["vn_out"][k] - vn;
       const double vt_coulomb = vt - sign * s.mu * dvn;
       const double dw_coulomb = sign * s.mu * s.m_star() * dvn * p.R / p.I;
-      EXPECT_NEAR(vt_out, vt_coulomb, 0.01 * std::abs(vt_coulomb)) << "angle " << angle;
-      EXPECT_NEAR(w_out - w_in, dw_coulomb, 0.01 * std::abs(dw_coulomb)) << "angle " << angle;
+      if (coulomb_impulse) {
+        EXPECT_NEAR(vt_out, vt_coulomb, 0.01 * std::abs(vt_coulomb)) << "angle " << angle;
+        EXPECT_NEAR(w_out - w_in, dw_coulomb, 0.01 * std::abs(dw_coulomb)) << "angle " << angle;
+      } else {
+        EXPECT_GT(sign * (w_out - w_in), sign * dw_coulomb) << "angle " << angle;
+      }
       std::printf("%5.1f %6.2f %7.3f %7.3f %10.5f %12.5f  sliding (Coulomb)\n", angle, w_in, psi1,
                   psi2, vt_out / vt_coulomb, (w_out - w_in) / dw_coulomb);
       ++sliding;
@@ -238,7 +245,15 @@ TEST(ImpactTest4Linear, ObliqueReboundFollowsSlidingAndStickingRegimes) {
 }
 
 // The linear law with the papers' dashpot h = 0.11 (restitution exp(-h pi / sqrt(1 - h^2))
-// = 0.705), the Al-oxide sphere at a few angles.
+// = 0.705), the Al-oxide sphere at a few angles. Its gross-sliding rows do not follow Coulomb
+// impulse theory, by the Cundall-Strack slider (include/talus/dem/contact_model.hpp): the
+// contact sticks while the SPRING force is below mu F_n and then transmits spring + dashpot.
+// At first touch F_n = c_n |v_n| and the spring is still slack while the dashpot gives
+// c_t |v_t|, above mu F_n whenever tan(theta) > mu c_n / c_t = mu / sqrt(k_s / k_n) (8.4 deg
+// here): the sphere takes more tangential impulse than mu times the normal one (measured
+// spin +6.9 % at 30 deg, +5.7 % at 60 deg). The independent RK4 of the same rule agrees
+// within 1 % on every row; with e = 0.98 (ImpactTest4Linear) the dashpot is 17 times weaker
+// and the excess stays within the 1 % of Coulomb theory.
 TEST(ImpactLinearDashpotH, NormalImpactIsTheDampedOscillator) {
   ImpactSetup s = alumina(Model::linear);
   s.h = 0.11;
@@ -249,7 +264,7 @@ TEST(ImpactLinearDashpotH, ObliqueReboundMatchesTheContactEquations) {
   ImpactSetup s = alumina(Model::linear);
   s.h = 0.11;
   s.e = std::exp(-0.11 * M_PI / std::sqrt(1 - 0.11 * 0.11));
-  check_oblique(s, 1, 1);
+  check_oblique(s, 1, 1, false);
 }
 
 // Chung & Ooi Test 5 (cases/verification/impact/test5.opts, constant normal speed; wall_spin.opts:

@@ -10,10 +10,12 @@
 //  - the linear spring-dashpot of the gravel papers (000/001, eqs. 9-11, Tsuji et al. 1992):
 //      F_n = k_n d - c_n v_n, F_t = -k_s xi - c_s v_t, k_s = k_n / (2 (1 + nu)),
 //      c_n = 2 h sqrt(m* k_n), c_s = c_n sqrt(k_s / k_n), k_n of eq. 9 or given;
-// both with the Coulomb limit |F_t| <= mu max(F_n, 0) (when it binds, the spring is reset to
-// the displacement whose force equals the limit, the usual Cundall-Strack rule) and the
-// tangential displacement xi = int v_t dt kept in the contact plane as the line of centres
-// turns. The contact point is on the wall (lever arm R - d) or half-way through the overlap
+// both with the Coulomb slider of Cundall & Strack (1979) in series with the parallel spring
+// and dashpot, as LIGGGHTS (the DEM code of paper 004) states it: the spring force |k_t xi| is
+// compared with mu max(F_n, 0); below it F_t = spring + dashpot, above it the contact slides,
+// F_t = the spring force scaled to the limit (no dashpot) and xi is reset to the displacement
+// whose spring force is the limit. The tangential displacement xi = int v_t dt is kept in the
+// contact plane as the line of centres turns. The contact point is on the wall (lever arm R - d) or half-way through the overlap
 // (R - d/2). Step: the contact time / 20000 (RK4 errors ~1e-10; the Coulomb reset after each
 // step is first order, ~1e-5 relative).
 // Closed forms used by the checks as well:
@@ -90,7 +92,7 @@ class Impact {
       rhs(tmp, k[3]);
       for (int i = 0; i < 11; ++i) s[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
       t += h;
-      // Coulomb: where the limit binds, the spring holds the limited force.
+      // Coulomb: while sliding, the spring holds the limit (the force is the spring's alone).
       f = forces(s);
       if (f.sliding) s[10] = -f.ft / f.kt;
       const double d = overlap(s);
@@ -143,23 +145,29 @@ class Impact {
     }
     const double vn = vcx * f.nx + vcz * f.nz, vt = vcx * tx + vcz * tz;
     f.vt = vt;
-    double ft;
+    double spring, dashpot;
     if (law_.hertz) {
       const double root = std::sqrt(R_star_ * d);
       const double sn = 2 * law_.E_star * root, st = 8 * law_.G_star * root;
       const double damping = 2 * std::sqrt(5.0 / 6.0) * law_.beta;
       f.fn = 2.0 / 3.0 * sn * d + damping * std::sqrt(sn * m_star_) * vn;
       f.kt = st;
-      ft = -st * s[10] + damping * std::sqrt(st * m_star_) * vt;
+      spring = -st * s[10];
+      dashpot = damping * std::sqrt(st * m_star_) * vt;
     } else {
       f.fn = law_.kn * d - law_.cn * vn;
       f.kt = law_.ks;
-      ft = -law_.ks * s[10] - law_.cs * vt;
+      spring = -law_.ks * s[10];
+      dashpot = -law_.cs * vt;
     }
     const double limit = law_.mu * std::max(f.fn, 0.0);
-    f.sliding = std::abs(ft) > limit;
-    f.stuck = std::abs(ft) < limit * (1 - 1e-9);
-    f.ft = std::clamp(ft, -limit, limit);
+    // Sliding: the spring force beyond the limit, or at the limit (where the reset after each
+    // step leaves it) while the slip still loads it (v_t along xi); an RK4 stage taken there
+    // as sticking would add the dashpot's force to a sliding contact.
+    f.sliding = std::abs(spring) > limit ||
+                (std::abs(spring) >= limit * (1 - 1e-9) && vt * s[10] > 0);
+    f.stuck = std::abs(spring) < limit * (1 - 1e-9);
+    f.ft = f.sliding ? std::copysign(limit, spring) : spring + dashpot;
     return f;
   }
 

@@ -15,6 +15,18 @@
 //  - A bed frozen below 30 mm at t = 0.15 s (-dem_freeze_below, -dem_freeze_time) while the
 //    pour goes on: in the snapshots at 0.2 and 0.3 s every frozen body sits exactly where it
 //    was, at rest, with its centre below 30 mm, while the bodies still falling land on it.
+//  - A heavily damped frictional bed (300 spheres of d = 10 mm, e = 0.05, mu = 0.6, poured for
+//    0.2 s) comes to rest: at t = 1.6 s its rms speed sqrt(2 KE / M) (KE with the spin, an
+//    upper bound) is below 1e-5 sqrt(g d) = 3.1 um/s. sqrt(g d) is the speed a grain gains
+//    falling its own diameter, the scale of every motion in a bed under gravity. With passive
+//    contacts the KE of a bed at rest decays exponentially (measured 1.2e-11 m/s at 1.6 s,
+//    4e-6 at 1.0 s: a surface grain rolls down the heap until ~0.9 s, no rolling resistance);
+//    the old Coulomb reset, which stored the dashpot's force as spring displacement
+//    (include/talus/dem/contact_model.hpp), pumped energy in and held the bed at 2.9e-5 m/s
+//    (9e-5 sqrt(g d)) from 1.0 s on, indefinitely: the bound sits between the two by an order
+//    of magnitude on that side and five on this one. A bound of 1e-3 sqrt(g d) would not
+//    tell them apart. Other seeds can leave a lone sphere rolling on the floor at constant
+//    speed (no rolling resistance: physical), so the case keeps the benchmark's seed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,6 +64,19 @@ TEST(PourCheck, ClumpsSettle) {
   EXPECT_EQ(s.at("bodies").back(), 250);
   std::printf("clumps: final KE / peak KE = %.3g, phi_core = %.4f\n", ke.back() / peak,
               p.at("phi_core")[0]);
+}
+
+TEST(PourCheck, DampedFrictionalBedComesToRest) {
+  const auto s = talus::test::read_csv(talus::test::case_output_dir() + "/time_series.csv");
+  const double d = 0.01, rho = 2650, g = 9.81, bodies = s.at("bodies").back();
+  const double mass = bodies * rho * M_PI / 6 * d * d * d;
+  const double rms_speed = std::sqrt(2 * s.at("kinetic_energy").back() / mass);
+  const double limit = 1e-5 * std::sqrt(g * d);
+  EXPECT_EQ(bodies, 300);
+  EXPECT_GE(s.at("t").back(), 1.6 - 1e-9);
+  EXPECT_LT(rms_speed, limit);
+  std::printf("damped frictional bed: rms speed %.3g m/s at t = %.3f s (limit %.3g m/s)\n",
+              rms_speed, s.at("t").back(), limit);
 }
 
 TEST(PourCheck, FeedAndOutletAccountForEveryBody) {

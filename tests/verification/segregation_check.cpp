@@ -15,15 +15,15 @@
 // grains, 23 mm of bed, fluid steps of 9e-3 s as in the sheared runs; tests/cases/
 // segregation.cmake, segregation_rest_*), with either buoyancy model. Averaged over the second
 // half of the run:
-//  - the grains stay at rest: rms speed sqrt(2 KE / M) below 1 mm/s (measured 0.1 mm/s);
-//  - the drag is below 5 % of the submerged weight (rho_p - rho_f) g V (measured 2 %: the bed
-//    still consolidates at ~5 um/s and squeezes liquid out, Darcy drag K v / eps);
+//  - the grains stay at rest: rms speed sqrt(2 KE / M) below 1 mm/s (measured 0.2 mm/s);
+//  - the drag is below 5 % of the submerged weight (rho_p - rho_f) g V (measured 0.00 %, 5e-8
+//    N; it was 2-7 % while the DEM step left the bed jittering, tests/cases/segregation.cmake:
+//    liquid pumped through the bed, Darcy drag K v / eps);
 //  - the whole fluid force on the grains (drag + buoyancy) is their buoyancy B = rho_f g V plus
 //    what that drag implies, within 2 % of B: B + D with -coupling_buoyancy archimedes;
 //    B + D / eps_b with pressure_gradient (model A: the pore pressure that drives the liquid
 //    out pushes the grains too, -phi grad p = (phi / eps) D, eps_b = 1 - the bed's bulk
-//    packing). Measured: archimedes F = 1.017 B, D = 0.9 mN; pressure_gradient F = 1.049 B,
-//    B + D / eps_b = 1.054 B.
+//    packing). Measured: F = 1.0000 B with both models.
 // Before the fixes (cell assignment of the void fraction, explicit displacement, hydrostatic
 // pressure through the implicit viscous solve; include/talus/coupling/void_fraction.hpp,
 // exchange.hpp, include/talus/flow/fluid.hpp) the fluid force swung by +-13 buoyancies with

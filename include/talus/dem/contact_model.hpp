@@ -112,9 +112,19 @@ const RollingModelRegistry &rolling_models();
 const CohesionModelRegistry &cohesion_models();
 
 // Tangential spring with history and the Coulomb limit, shared by the contact laws: rotates
-// the stored displacement onto the current tangent plane (keeping its length), adds
-// v_t dt, and returns the tangential force -k_t xi - c_t v_t limited to mu |F_n|; when
-// sliding, the displacement is reset to the one whose spring force equals the limit.
+// the stored displacement onto the current tangent plane (keeping its length), adds v_t dt,
+// and compares the SPRING force k_t |xi| with the Coulomb limit mu |F_n| (Cundall & Strack
+// 1979: spring and dashpot in parallel, in series with a slider):
+//   sticking, k_t |xi| <= mu F_n:  F_t = -k_t xi - c_t v_t;
+//   sliding,  k_t |xi| >  mu F_n:  xi <- xi mu F_n / (k_t |xi|), F_t = -k_t xi (|F_t| = mu F_n,
+//                                  no dashpot while the slider moves).
+// This is the rule of LIGGGHTS' tangential history model, the DEM code of the Couette paper
+// (004, section 2); the centrifuge paper (003, after eq. 14) only says the tangential force is
+// limited by mu_s F_n. Storing instead the limited spring + dashpot force as displacement
+// (xi = -F_t / k_t) turns dashpot force into elastic energy that the spring gives back when
+// the slip reverses: a bed with e = 0.05, mu = 0.6 then never came to rest (rms speed 5.4 mm/s;
+// PourCheck.DampedFrictionalBedComesToRest). The independent RK4 reference of the impact checks
+// (tests/verification/impact_reference.hpp) states the same rule.
 // Always inlined: it runs once per contact per step inside the models' loops, and a call
 // there costs a tenth of the contact law.
 [[gnu::always_inline]] inline Vec3 tangential_spring_force(Vec3 *displacement, const Vec3 &normal,
@@ -127,14 +137,15 @@ const CohesionModelRegistry &cohesion_models();
   const PetscReal before2 = displacement->squaredNorm(), after2 = xi.squaredNorm();
   if (after2 > 0) xi *= std::sqrt(before2 / after2);
   xi += tangential_velocity * dt;
-  Vec3 f = -stiffness * xi - damping * tangential_velocity;
-  const PetscReal limit = friction * normal_force, magnitude2 = f.squaredNorm();
-  if (magnitude2 > limit * limit) {
-    f *= magnitude2 > 0 ? limit / std::sqrt(magnitude2) : 0.0;
-    xi = stiffness > 0 ? Vec3(-f / stiffness) : Vec3::Zero();
+  const PetscReal limit = friction * normal_force;
+  const PetscReal spring2 = stiffness * stiffness * xi.squaredNorm();
+  if (spring2 > limit * limit) {  // sliding (spring2 > 0 here)
+    xi *= limit / std::sqrt(spring2);
+    *displacement = xi;
+    return -stiffness * xi;
   }
   *displacement = xi;
-  return f;
+  return -stiffness * xi - damping * tangential_velocity;
 }
 
 }  // namespace talus::dem
