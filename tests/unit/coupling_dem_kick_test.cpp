@@ -59,11 +59,14 @@ TEST(CouplingDemKick, PlainKickHookReproducesVelocityVerlet) {
   dem::DemSystem plain, hooked;
   bouncing_spheres(&plain, false);
   bouncing_spheres(&hooked, true);
+  // Contacts summed over the steps: whether any is open at the last step is chance.
+  long contacts = 0;
   for (int s = 0; s < 3000; ++s) {
     ASSERT_EQ(plain.step(2e-5), 0);
     ASSERT_EQ(hooked.step(2e-5), 0);
+    contacts += plain.contact_stats().sphere_contacts + plain.contact_stats().wall_contacts;
   }
-  EXPECT_GT(plain.contact_stats().sphere_contacts + plain.contact_stats().wall_contacts, 0);
+  EXPECT_GT(contacts, 0);
   const auto &a = plain.particles().bodies(), &b = hooked.particles().bodies();
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.position[i], b.position[i]) << i;
