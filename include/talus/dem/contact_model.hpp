@@ -2,8 +2,9 @@
 // rolling resistance (-dem_rolling_model) and cohesion (-dem_cohesion_model). Models are pure
 // and batched: each maps a batch of contacts (geometry, relative motion, material pair, history)
 // to forces, torques and updated history. Finding contacts, gathering the batch and applying
-// the forces to bodies happen once, in DemSystem::compute_forces (src/dem/system.cpp), never
-// inside a model.
+// the forces to bodies are written once (include/talus/dem/contact_pass.hpp, driven by
+// DemSystem::compute_forces), never inside a model; a contact law without rolling and
+// cohesion models runs them fused with its per-contact evaluation (ContactLaw::fused_pass).
 //
 // Sign conventions for contact k between sphere i and sphere (or wall) j:
 //   normal[k]   unit vector from j to i; overlap[k] = r_i + r_j - |x_i - x_j| > 0

@@ -1,7 +1,7 @@
 // The DEM of one rank: particles, materials, walls, the chosen contact / rolling / cohesion
 // models, the neighbour list and the time step. One `step` is velocity Verlet: kick with the
 // forces of the last evaluation, drift bodies and walls, refresh the neighbour list when
-// stale, evaluate contact forces (the one contact loop of the code), kick again.
+// stale, evaluate contact forces (the contact pass of contact_pass.hpp), kick again.
 //
 // Options (setup_from_options; materials and walls read their own, see materials.hpp and
 // walls.hpp):
