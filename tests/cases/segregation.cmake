@@ -37,7 +37,8 @@ foreach(buoyancy archimedes pressure_gradient)
                  CHECK "SegregationRest.${_check}"
                  LABELS verification TIMEOUT 300)
 endforeach()
-# The same bed sheared by the lid (0.083 m/s) for 0.6 s (42 fluid steps of 1.4e-2 s), with
+# The same bed sheared by the lid (0.083 m/s) for 0.6 s (42 fluid steps of 1.4e-2 s, the step
+# at which it burst; the case opts now take 8.75e-4 s for the bedload speed), with
 # either buoyancy model: with -V grad p the fluid force must stay the buoyancy (bounded) and the
 # run must agree with Archimedes' (tests/verification/segregation_check.cpp, SegregationSheared).
 # Before the fix of the implicit displacement's reference velocity (the step's mean velocity,
@@ -48,7 +49,7 @@ foreach(buoyancy archimedes pressure_gradient)
                  ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
                       -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
                       -dem_friction 0.1 -segregation_settle_speed 1e-4
-                      -coupling_buoyancy ${buoyancy} -t_final 0.6
+                      -coupling_buoyancy ${buoyancy} -t_final 0.6 -dt_max 1.4e-2
                       -segregation_sample_interval 0.01 -segregation_average_start 0
                       -output_interval 0 -progress_interval 1000
                  LABELS verification TIMEOUT 300)
