@@ -111,7 +111,9 @@ TEST(CouplingRankInvariance, CentreSolidFraction) {
 
 // The momentum exchange in parallel: each rank samples, kicks and deposits its owned spheres;
 // the momentum source field equals the one-rank field (natural order, to round-off) and its
-// total balances the particles' drag impulse summed over ranks (1e-12 relative).
+// total balances the particles' drag impulse summed over ranks (1e-12 relative), with the
+// explicit displacement (with the implicit one the particles' displacement share is the fluid's
+// own K term, not S: tests/unit/coupling_exchange_test.cpp, MomentumBalancesToRoundOff).
 namespace exchange_test {
 
 using talus::coupling::MomentumExchange;
@@ -126,7 +128,8 @@ struct Result {
 void run(MPI_Comm comm, bool keep_owned_only, Result *res) {
   PetscOptionsInsertString(nullptr,
                            "-drag_model di_felice -coupling_smoothing_length 0.015 "
-                           "-coupling_smoothing_ksp_rtol 1e-14 -coupling_buoyancy archimedes");
+                           "-coupling_smoothing_ksp_rtol 1e-14 -coupling_buoyancy archimedes "
+                           "-coupling_displacement explicit");
   CellLayout layout;
   ASSERT_EQ(talus::test::make_cell_grid(comm, {12, 10, 8}, {0.12, 0.10, 0.08}, {true, false, false},
                                         &res->dm, &layout),
