@@ -5,8 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 #include "talus/core/log.hpp"
 #include "talus/core/options.hpp"
+#include "talus/dem/dashpot_stability.hpp"
 #include "talus/dem/integrator.hpp"
 
 namespace talus::dem {
@@ -40,6 +43,9 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
   PetscCall(opt::real(PetscOptionsObject, "-dem_dt_reference_speed",
                       "Lowest impact speed for the Hertz contact time of the step limit (m/s)",
                       reference_speed_, &reference_speed_, opt::Positive));
+  PetscCall(opt::real(PetscOptionsObject, "-dem_dt_dashpot_contacts",
+                      "Contacts per body assumed by the stability bound of the explicit dashpot",
+                      dashpot_contacts_, &dashpot_contacts_, opt::Positive));
   PetscCall(opt::integer(PetscOptionsObject, "-dem_sort_interval",
                          "Neighbour-list builds between spatial re-orderings of the bodies in "
                          "memory (0: never; 1, every build, keeps restarts bit-identical)",
@@ -206,6 +212,59 @@ PetscErrorCode DemSystem::stable_step(StepLimitInfo *info) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+const char *StepLimitInfo::reason() const {
+  switch (binds) {
+    case Bound::rayleigh_time: return "DEM Rayleigh time (raise -dem_dt_rayleigh_fraction to override)";
+    case Bound::normal_dashpot:
+      return "DEM normal dashpot (lower -dem_dt_dashpot_contacts to override)";
+    case Bound::tangential_dashpot:
+      return "DEM tangential dashpot (lower -dem_dt_dashpot_contacts to override)";
+    default: return "DEM contact time (raise -dem_dt_contact_fraction to override)";
+  }
+}
+
+// Three bounds for each pair of materials present, from the smallest radius and masses of each
+// (conservative): a fraction of the contact time (accuracy of the impact), of the Rayleigh time
+// (elastic waves, Hertzian laws) and the stable step of the explicit dashpots,
+// dashpot_critical_step (include/talus/dem/dashpot_stability.hpp), normal and tangential, for
+// -dem_dt_dashpot_contacts z contacts with the springs and dashpots of the impact the Hertz time
+// assumes (ContactModel::linearised: the deepest overlap, the shortest stable step). Why
+// z = 1.5 by default: the fastest contacts, impacts, are binary (z = 1), but a bed's body has
+// several, and one contact's bound is not safe for them although they are far shallower than
+// an impact's. The Couette bed at rest (segregation_rest_archimedes: e = 0.051, mu = 0.1, 700
+// grains, Hertz-Mindlin) jitters from about the z = 1 bound on: at 0.07, 0.10, 0.15 and 0.20
+// Hertz times (0.67, 0.95, 1.43 and 1.9 times the z = 1 bound, 0.105 t_H, set by the tangential
+// dashpot) the drag of the liquid pumped through the bed was 0.00, 0.06, 2.4 and 5.2 % of its
+// submerged weight, its fastest grains' rms speed 0.07, 0.12, 0.26 and 0.39 mm/s; with mu = 0.6
+// a bed at 0.2 blew up. z = 1.5 allows 0.073 t_H there (0.69 of the z = 1 bound).
+// A contact at the point rho = a + r n of a sphere (a: its centre from the body's, in the
+// principal frame; n: the contact normal) moves under a unit force along t by
+// 1/m + (rho x t)^T I^-1 (rho x t). Along n that is 1/m + (a x n)^T I^-1 (a x n)
+// <= 1/m + lambda, lambda = max_|t|=1 (a x t)^T I^-1 (a x t), the largest eigenvalue of
+// [a]x^T I^-1 [a]x; along a tangent, by the triangle inequality in the I^-1 norm,
+// <= 1/m + (sqrt(lambda) + r / sqrt(I_min))^2. Times m these are scale-free (m a^2 / I and
+// m r^2 / I do not depend on the diameter): 1 and 7/2 for a single sphere (a = 0), exact.
+const DemSystem::ContactMobility &DemSystem::contact_mobility(std::int32_t t, std::int32_t local) {
+  const auto &templates = particles_.templates();
+  while (mobility_.size() < templates.size()) {
+    const BodyTemplate &bt = templates[mobility_.size()];
+    const Vec3 inverse = bt.unit_principal_moments.cwiseInverse() * bt.unit_volume;  // m I^-1
+    std::vector<ContactMobility> spheres(bt.sphere_count());
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const Vec3 &a = bt.sphere_offsets[k];
+      Eigen::Matrix3d cross;
+      cross << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+      const Eigen::Matrix3d arm = cross.transpose() * inverse.asDiagonal() * cross;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(arm, Eigen::EigenvaluesOnly);
+      const PetscReal lambda = std::max(0.0, eigen.eigenvalues().maxCoeff());
+      const PetscReal spin = std::sqrt(lambda) + bt.sphere_radii[k] * std::sqrt(inverse.maxCoeff());
+      spheres[k] = {1.0 + lambda, 1.0 + spin * spin};
+    }
+    mobility_.push_back(std::move(spheres));
+  }
+  return mobility_[t][local];
+}
+
 PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitInfo *info,
                                      bool *rebuild) {
   PetscFunctionBeginUser;
@@ -213,68 +272,93 @@ PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitIn
   const Bodies &b = particles_.bodies();
   const Spheres &s = particles_.spheres();
   const int nm = materials_.size();
-  // Smallest sphere radius and smallest body mass of each material present (conservative),
+  // Per material present: smallest sphere radius, smallest body mass and contact masses,
   // recomputed only when bodies were added or removed; then one reduction with the speed.
   if (limit_layout_ != particles_.layout_version()) {
-    std::vector<PetscReal> &rmin = limit_radius_, &mmin = limit_mass_;
-    rmin.assign(nm, PETSC_MAX_REAL);
-    mmin.assign(nm, PETSC_MAX_REAL);
+    std::vector<PetscReal> *columns[4] = {&limit_radius_, &limit_mass_, &limit_normal_mass_,
+                                          &limit_tangential_mass_};
+    for (auto *c : columns) c->assign(nm, PETSC_MAX_REAL);
     for (PetscInt i = 0; i < particles_.owned_spheres(); ++i) {
       const int m = s.material[i];
+      const PetscInt body = s.body[i];
       PetscCheck(!materials_.material(m).rigid, comm_, PETSC_ERR_USER_INPUT,
                  "Body %lld is made of rigid material '%s' (-dem_material_%s_rigid): only walls "
                  "may be rigid",
-                 (long long)b.id[s.body[i]], materials_.material(m).name.c_str(),
+                 (long long)b.id[body], materials_.material(m).name.c_str(),
                  materials_.material(m).name.c_str());
-      rmin[m] = std::min(rmin[m], s.radius[i]);
-      mmin[m] = std::min(mmin[m], b.mass[s.body[i]]);
+      const PetscReal mass = b.mass[body];
+      const ContactMobility &f = contact_mobility(b.template_index[body], s.local[i]);
+      limit_radius_[m] = std::min(limit_radius_[m], s.radius[i]);
+      limit_mass_[m] = std::min(limit_mass_[m], mass);
+      limit_normal_mass_[m] = std::min(limit_normal_mass_[m], mass / f.normal);
+      limit_tangential_mass_[m] = std::min(limit_tangential_mass_[m], mass / f.tangential);
     }
     limit_layout_ = particles_.layout_version();
   }
   const PetscReal wall_speed = max_wall_speed();
-  // MPI_MIN of (r, m, -v, room): one reduction per step, which also decides the rebuild.
+  // MPI_MIN of (r, m, m_n, m_t, -v, room): one reduction per step, which also decides the rebuild.
   std::vector<PetscReal> &reduce = limit_reduce_;
-  reduce.resize(2 * nm + 2);
+  reduce.resize(4 * nm + 2);
   std::copy(limit_radius_.begin(), limit_radius_.end(), reduce.begin());
   std::copy(limit_mass_.begin(), limit_mass_.end(), reduce.begin() + nm);
-  reduce[2 * nm] = -vmax;
-  reduce[2 * nm + 1] = room;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 2 * nm + 2, MPIU_REAL, MPI_MIN, comm_));
+  std::copy(limit_normal_mass_.begin(), limit_normal_mass_.end(), reduce.begin() + 2 * nm);
+  std::copy(limit_tangential_mass_.begin(), limit_tangential_mass_.end(), reduce.begin() + 3 * nm);
+  reduce[4 * nm] = -vmax;
+  reduce[4 * nm + 1] = room;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, reduce.data(), 4 * nm + 2, MPIU_REAL, MPI_MIN, comm_));
   const PetscReal *rmin = reduce.data(), *mmin = reduce.data() + nm;
-  vmax = -reduce[2 * nm];
-  *rebuild = reduce[2 * nm + 1] < 0;
+  const PetscReal *mn = reduce.data() + 2 * nm, *mt = reduce.data() + 3 * nm;
+  vmax = -reduce[4 * nm];
+  *rebuild = reduce[4 * nm + 1] < 0;
   min_radius_ = PETSC_MAX_REAL;
   for (int a = 0; a < nm; ++a) min_radius_ = std::min(min_radius_, rmin[a]);
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
-  auto consider = [&](int a, int c, PetscReal R, PetscReal m, PetscReal r_small) {
-    const PetscReal tc = contact_->contact_time(materials_.pair(a, c), R, m, speed);
-    PetscReal limit = contact_fraction_ * tc, tr = PETSC_MAX_REAL;
+  // Spheres of material a against spheres of material c, or against a wall of material c.
+  auto consider = [&](int a, int c, bool wall) {
+    auto pair_of = [](PetscReal x, PetscReal y) { return x * y / (x + y); };
+    const PetscReal R = wall ? rmin[a] : pair_of(rmin[a], rmin[c]);
+    const PetscReal m = wall ? mmin[a] : pair_of(mmin[a], mmin[c]);
+    const PetscReal m_n = wall ? mn[a] : pair_of(mn[a], mn[c]);
+    const PetscReal m_t = wall ? mt[a] : pair_of(mt[a], mt[c]);
+    const PetscReal r_small = wall ? rmin[a] : std::min(rmin[a], rmin[c]);
+    const PairProperties &pair = materials_.pair(a, c);
+    const PetscReal tc = contact_->contact_time(pair, R, m, speed);
+    const LinearisedContact lin = contact_->linearised(pair, R, m, speed);
+    const PetscReal normal = dashpot_critical_step(lin.normal_stiffness, lin.normal_damping, m_n,
+                                                   dashpot_contacts_);
+    const PetscReal tangential = dashpot_critical_step(
+        lin.tangential_stiffness, lin.tangential_damping, m_t, dashpot_contacts_);
+    PetscReal tr = PETSC_MAX_REAL;
     if (contact_->rayleigh_limited()) {
       const Material &mat = materials_.material(a);
       tr = M_PI * r_small * std::sqrt(mat.density / mat.shear_modulus()) /
            (0.1631 * mat.poisson_ratio + 0.8766);
-      limit = std::min(limit, rayleigh_fraction_ * tr);
     }
-    if (limit < info->dt) {
-      info->dt = limit;
+    using Bound = StepLimitInfo::Bound;
+    const std::pair<PetscReal, Bound> bounds[4] = {{contact_fraction_ * tc, Bound::contact_time},
+                                                   {rayleigh_fraction_ * tr, Bound::rayleigh_time},
+                                                   {normal, Bound::normal_dashpot},
+                                                   {tangential, Bound::tangential_dashpot}};
+    const auto &binding = *std::min_element(std::begin(bounds), std::end(bounds));
+    if (binding.first < info->dt) {
+      info->dt = binding.first;
+      info->binds = binding.second;
       info->contact_time = tc;
       info->rayleigh_time = tr;
+      info->dashpot_step = std::min(normal, tangential);
       info->pair = materials_.material(a).name + "-" + materials_.material(c).name;
       info->radius = r_small;
       info->speed = speed;
-      info->rayleigh_binds = rayleigh_fraction_ * tr < contact_fraction_ * tc;
     }
   };
   for (int a = 0; a < nm; ++a) {
     if (rmin[a] == PETSC_MAX_REAL) continue;
     for (int c = a; c < nm; ++c) {
       if (rmin[c] == PETSC_MAX_REAL) continue;
-      consider(a, c, rmin[a] * rmin[c] / (rmin[a] + rmin[c]), mmin[a] * mmin[c] / (mmin[a] + mmin[c]),
-               std::min(rmin[a], rmin[c]));
-      if (c != a) consider(c, a, rmin[a] * rmin[c] / (rmin[a] + rmin[c]),
-                           mmin[a] * mmin[c] / (mmin[a] + mmin[c]), std::min(rmin[a], rmin[c]));
+      consider(a, c, false);
+      if (c != a) consider(c, a, false);
     }
-    for (const auto &w : walls_) consider(a, w->material(), rmin[a], mmin[a], rmin[a]);
+    for (const auto &w : walls_) consider(a, w->material(), true);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -315,12 +399,15 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
              "(%s, sphere radius %g m, impact speed %g m/s: contact time %g s, Rayleigh time "
-             "%g s); lower the time step, or accept the loss of accuracy by raising "
-             "-dem_dt_contact_fraction (now %g) or -dem_dt_rayleigh_fraction (now %g)",
+             "%g s, stable step of the dashpots %g s; the limit is the %s); lower the time "
+             "step, or accept the loss of accuracy by raising -dem_dt_contact_fraction (now %g) "
+             "or -dem_dt_rayleigh_fraction (now %g), or the risk of instability by lowering "
+             "-dem_dt_dashpot_contacts (now %g)",
              (double)dt, (double)limit.dt, limit.pair.c_str(), (double)limit.radius,
              (double)limit.speed, (double)limit.contact_time,
              limit.rayleigh_time == PETSC_MAX_REAL ? 0.0 : (double)limit.rayleigh_time,
-             (double)contact_fraction_, (double)rayleigh_fraction_);
+             (double)limit.dashpot_step, limit.reason(), (double)contact_fraction_,
+             (double)rayleigh_fraction_, (double)dashpot_contacts_);
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
   drift(b, particles_.owned_bodies(), dt);
   for (auto &w : walls_) w->advance(dt);

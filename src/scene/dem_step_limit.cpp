@@ -9,9 +9,7 @@ PetscErrorCode dem_step_limit(dem::DemSystem &dem, StepLimit *limit) {
   PetscCall(dem.stable_step(&info));
   limit->dt = info.dt;
   // Name the limit that binds and the option that overrides it.
-  limit->reason = info.rayleigh_binds
-                      ? "DEM Rayleigh time (raise -dem_dt_rayleigh_fraction to override)"
-                      : "DEM contact time (raise -dem_dt_contact_fraction to override)";
+  limit->reason = info.reason();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

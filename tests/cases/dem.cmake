@@ -56,11 +56,17 @@ talus_add_failure_test(NAME impact_unknown_target
 talus_add_failure_test(NAME impact_grazing_angle
                        ARGS -options_file ${_impact}/impact.opts -impact_angle 0,90
                        MESSAGE "Option -impact_angle = 90\\.? is out of range: it must be in \\[0, 90\\)")
-# A DEM step above the contact-time limit is refused with the limit and the override option.
+# A DEM step above the contact-time limit is refused with the limit and the override option
+# (the dashpots' bound made lax: for the sphere-sphere pair, e = 0.5, it binds first, below).
 talus_add_failure_test(NAME dem_step_above_contact_time
                        ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/verification/impact/impact.opts
-                            -dt 2e-6 -t_final 1e-5
+                            -dt 2e-6 -t_final 1e-5 -dem_dt_dashpot_contacts 0.01
                        MESSAGE "exceeds the DEM contact time \\(raise -dem_dt_contact_fraction to override\\) stability limit")
+# ... and one above the stability limit of the explicit tangential dashpot (0.92 us here).
+talus_add_failure_test(NAME dem_step_above_dashpot_stability
+                       ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/verification/impact/impact.opts
+                            -dt 2e-6 -t_final 1e-5 -dem_dt_contact_fraction 1
+                       MESSAGE "exceeds the DEM tangential dashpot \\(lower -dem_dt_dashpot_contacts to override\\) stability limit 9.1")
 # Material and model options out of range stop the run at start-up, naming the option.
 talus_add_failure_test(NAME dem_poisson_ratio_out_of_range
                        ARGS -options_file ${CMAKE_SOURCE_DIR}/cases/verification/impact/impact.opts
@@ -99,5 +105,6 @@ talus_add_failure_test(NAME dem_wall_zero_normal
 # names its option.
 talus_add_failure_test(NAME dem_step_above_rayleigh_time
                        ARGS -options_file ${_impact}/impact.opts -dem_dt_rayleigh_fraction 1
-                            -dem_dt_contact_fraction 1 -dt 1.5e-6 -t_final 1e-5
+                            -dem_dt_contact_fraction 1 -dem_dt_dashpot_contacts 0.01 -dt 1.5e-6
+                            -t_final 1e-5
                        MESSAGE "exceeds the DEM Rayleigh time \\(raise -dem_dt_rayleigh_fraction to override\\) stability limit 1.3")

@@ -35,7 +35,8 @@ talus_add_case(NAME pour_frozen_bed
                CHECK "PourCheck.FrozenBedHoldsStill"
                LABELS verification)
 # A heavily damped frictional bed (e = 0.05, mu = 0.6: the grains of the Couette paper 004)
-# poured for 0.2 s and left for 1.4 s comes to rest (DampedFrictionalBedComesToRest); 4 s.
+# poured for 0.2 s and left for 1.4 s comes to rest (DampedFrictionalBedComesToRest; at
+# 5e-5 s, below its tangential dashpot's limit of 5.4e-5 s at 6.3 m/s); 4 s.
 talus_add_case(NAME pour_damped_bed
                ARGS -options_file ${TALUS_DIR}/cases/pour/pour.opts -pour_count 300
                     -pour_width 0.05 -pour_settle_time 0.2 -t_final 1.6 -dem_friction 0.6

@@ -22,14 +22,10 @@ talus_add_failure_test(NAME segregation_not_periodic
 # A settled bed at rest in liquid at rest, with either buoyancy model, at the sheared runs'
 # fluid step (9e-3 s): the fluid force on the grains is their buoyancy and they stay at rest
 # (tests/verification/segregation_check.cpp, SegregationRest). The grains settle and stay
-# with friction 0.1. The DEM step is half the default (-dem_dt_contact_fraction 0.1): at
-# 0.2 of the Hertz time the explicit tangential dashpot of these e = 0.051 contacts is past
-# its stability limit, c_t dt / m_t ~ 1.2 per contact (m_t the contact point's effective mass,
-# spin included) against ~2 for a sphere's several contacts together, and the bed jitters at
-# ~0.15 mm/s for ever: deposition never reached 1e-4 m/s in 2 s, and the jitter pumped liquid
-# through the bed (drag 7 % of the submerged weight; 2 % with the former Coulomb reset, which
-# clipped the unstable dashpot at mu F_n). At half the step the bed settles in 0.42 s and the
-# drag is 0.00 %. About 50 s each.
+# with friction 0.1. The DEM step is set by the stability of the tangential dashpot of these
+# e = 0.051 contacts, 0.073 of the Hertz time (src/dem/system.cpp, step_limit); at 0.15 and 0.2
+# Hertz times the bed jitters and pumps liquid through itself (drag 2.4 and 5.2 % of the
+# submerged weight; 0.06 % at 0.10, 0.00 % at 0.07). About 50 s each.
 foreach(buoyancy archimedes pressure_gradient)
   string(REPLACE "archimedes" "Archimedes" _check ${buoyancy})
   string(REPLACE "pressure_gradient" "PressureGradient" _check ${_check})
@@ -37,7 +33,6 @@ foreach(buoyancy archimedes pressure_gradient)
                  ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
                       -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
                       -bc_zmax_velocity 0,0,0 -dem_friction 0.1 -segregation_settle_speed 1e-4
-                      -dem_dt_contact_fraction 0.1
                       -coupling_buoyancy ${buoyancy} -t_final 0.3 -dt_max 9e-3
                       -segregation_sample_interval 0.01 -segregation_average_start 0
                       -output_interval 0 -progress_interval 1000

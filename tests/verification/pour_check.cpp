@@ -16,17 +16,20 @@
 //    pour goes on: in the snapshots at 0.2 and 0.3 s every frozen body sits exactly where it
 //    was, at rest, with its centre below 30 mm, while the bodies still falling land on it.
 //  - A heavily damped frictional bed (300 spheres of d = 10 mm, e = 0.05, mu = 0.6, poured for
-//    0.2 s) comes to rest: at t = 1.6 s its rms speed sqrt(2 KE / M) (KE with the spin, an
-//    upper bound) is below 1e-5 sqrt(g d) = 3.1 um/s. sqrt(g d) is the speed a grain gains
-//    falling its own diameter, the scale of every motion in a bed under gravity. With passive
-//    contacts the KE of a bed at rest decays exponentially (measured 1.2e-11 m/s at 1.6 s,
-//    4e-6 at 1.0 s: a surface grain rolls down the heap until ~0.9 s, no rolling resistance);
-//    the old Coulomb reset, which stored the dashpot's force as spring displacement
-//    (include/talus/dem/contact_model.hpp), pumped energy in and held the bed at 2.9e-5 m/s
-//    (9e-5 sqrt(g d)) from 1.0 s on, indefinitely: the bound sits between the two by an order
-//    of magnitude on that side and five on this one. A bound of 1e-3 sqrt(g d) would not
-//    tell them apart. Other seeds can leave a lone sphere rolling on the floor at constant
-//    speed (no rolling resistance: physical), so the case keeps the benchmark's seed.
+//    0.2 s) comes to rest: at t = 1.6 s the median grain's speed with its spin,
+//    sqrt(v^2 + 2/5 r^2 w^2), is below 1e-5 sqrt(g d) = 3.1 um/s. sqrt(g d) is the speed a
+//    grain gains falling its own diameter, the scale of every motion in a bed under gravity.
+//    The median, not the rms: without rolling resistance, rolling without slip costs nothing,
+//    and depending on the seed a few grains keep it up for seconds (a grain rolling across the
+//    floor in a gap of the bottom layer, one rocking in a groove between two others, at
+//    0.1-7 mm/s; their neighbours stay slightly stirred): at seeds 1, 2 and 3 the rms speed at
+//    1.6 s was 8.3e-6, 2.9e-4 and 4e-4 m/s from 5, 1 and 33 grains above the limit, the median
+//    8e-8, 2e-11 and 4e-7 m/s. The case's seed (the benchmark's) has no such grain: rms 5.5e-12,
+//    median 3e-13 m/s. With passive contacts the KE of a bed at rest decays exponentially; the
+//    old Coulomb reset, which stored the dashpot's force as spring displacement
+//    (include/talus/dem/contact_model.hpp), pumped energy in at every contact whose slip
+//    reverses and held the bed at 2.9e-5 m/s rms (9e-5 sqrt(g d)) from 1.0 s on, indefinitely
+//    (its median was not measured). A bound of 1e-3 sqrt(g d) would not tell them apart.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -68,15 +71,31 @@ TEST(PourCheck, ClumpsSettle) {
 
 TEST(PourCheck, DampedFrictionalBedComesToRest) {
   const auto s = talus::test::read_csv(talus::test::case_output_dir() + "/time_series.csv");
-  const double d = 0.01, rho = 2650, g = 9.81, bodies = s.at("bodies").back();
-  const double mass = bodies * rho * M_PI / 6 * d * d * d;
-  const double rms_speed = std::sqrt(2 * s.at("kinetic_energy").back() / mass);
-  const double limit = 1e-5 * std::sqrt(g * d);
-  EXPECT_EQ(bodies, 300);
+  const double d = 0.01, g = 9.81, limit = 1e-5 * std::sqrt(g * d);
+  EXPECT_EQ(s.at("bodies").back(), 300);
   EXPECT_GE(s.at("t").back(), 1.6 - 1e-9);
-  EXPECT_LT(rms_speed, limit);
-  std::printf("damped frictional bed: rms speed %.3g m/s at t = %.3f s (limit %.3g m/s)\n",
-              rms_speed, s.at("t").back(), limit);
+  // Each grain's speed with its spin, sqrt(v^2 + 2/5 r^2 w^2) (2 KE / m of a sphere), in the
+  // final snapshot (t = 1.6 s).
+  const std::string file = talus::test::case_output_dir() + "/bodies_1.h5";
+  std::vector<hsize_t> dims;
+  const auto v = talus::test::read_hdf5_dataset(file, "/velocity", &dims);
+  const auto w = talus::test::read_hdf5_dataset(file, "/angular_velocity", &dims);
+  std::vector<double> speed(v.size() / 3);
+  double sum2 = 0;
+  for (std::size_t p = 0; p < speed.size(); ++p) {
+    const double v2 = v[3 * p] * v[3 * p] + v[3 * p + 1] * v[3 * p + 1] + v[3 * p + 2] * v[3 * p + 2];
+    const double w2 = w[3 * p] * w[3 * p] + w[3 * p + 1] * w[3 * p + 1] + w[3 * p + 2] * w[3 * p + 2];
+    speed[p] = std::sqrt(v2 + 0.4 * 0.25 * d * d * w2);
+    sum2 += speed[p] * speed[p];
+  }
+  ASSERT_EQ(speed.size(), 300u);
+  std::sort(speed.begin(), speed.end());
+  const double median = speed[speed.size() / 2];
+  const auto moving = std::count_if(speed.begin(), speed.end(), [&](double u) { return u > limit; });
+  EXPECT_LT(median, limit);
+  std::printf("damped frictional bed: median grain speed %.3g m/s (limit %.3g m/s), rms %.3g m/s, "
+              "%td grains above the limit, fastest %.3g m/s\n",
+              median, limit, std::sqrt(sum2 / speed.size()), moving, speed.back());
 }
 
 TEST(PourCheck, FeedAndOutletAccountForEveryBody) {

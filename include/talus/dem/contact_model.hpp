@@ -80,6 +80,11 @@ struct ContactOutput {
   PetscReal normal_force, normal_stiffness;
 };
 
+// A contact's springs (N/m) and dashpots (N s/m), normal and tangential (ContactModel::linearised).
+struct LinearisedContact {
+  PetscReal normal_stiffness, normal_damping, tangential_stiffness, tangential_damping;
+};
+
 struct ContactPass;  // contact_pass.hpp
 
 // Normal and tangential force law with the Coulomb limit.
@@ -97,6 +102,12 @@ class ContactModel {
   // for linear springs).
   virtual PetscReal contact_time(const PairProperties &pair, PetscReal effective_radius,
                                  PetscReal effective_mass, PetscReal speed) const = 0;
+  // The normal and tangential spring-dashpots of this law linearised at the deepest overlap of
+  // a head-on elastic impact at `speed` (the impact whose duration contact_time gives):
+  // stiffness dF/d(overlap) and dashpot, from which the step limit bounds the explicit
+  // dashpot (include/talus/dem/dashpot_stability.hpp).
+  virtual LinearisedContact linearised(const PairProperties &pair, PetscReal effective_radius,
+                                       PetscReal effective_mass, PetscReal speed) const = 0;
   // Whether the stiffness follows from the elastic moduli at the true contact area, so that
   // elastic (Rayleigh) waves limit the step too; false for springs softer than the material.
   virtual bool rayleigh_limited() const = 0;

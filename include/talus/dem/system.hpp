@@ -14,12 +14,16 @@
 //                        contact (Hertz time, or half the damped period of a linear spring)
 //   -dem_dt_rayleigh_fraction safe step as a fraction of the Rayleigh time (Hertzian models)
 //   -dem_dt_reference_speed   lowest impact speed used for the Hertz time (m/s)
+//   -dem_dt_dashpot_contacts  contacts z per body assumed by the dashpot's stability bound (1.5)
 //   -dem_sort_interval   neighbour-list builds between re-orderings of the owned bodies in
 //                        memory by grid cell (0: never; default 1, at every build, which a
 //                        restart reproduces exactly). Body indices change then (ids do not;
 //                        layout_version() changes): hold bodies by id across steps.
 // Time-step limits: Rayleigh time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the
 // smallest sphere; Hertz time t_H = 2.868 (m*^2/(R* E*^2 v))^(1/5) (centrifuge paper eq. 22).
+// Explicit dashpot: the stable step of the normal and the tangential spring-dashpot of the
+// most damped pair, dt_c(z) of include/talus/dem/dashpot_stability.hpp, at the overlap of the
+// Hertz time's impact (see step_limit in src/dem/system.cpp).
 // A step above the safe limit is refused with the limit and these options in the message.
 // Log events: DEMContact, DEMIntegrate (and DEMNeighbor in the neighbour list).
 // Tests: tests/unit/dem_system_test.cpp, tests/unit/dem_contact_test.cpp.
@@ -43,11 +47,18 @@
 namespace talus::dem {
 
 struct StepLimitInfo {
+  // Which bound sets dt: a fraction of the contact time or of the Rayleigh time, or the
+  // stability of the normal or tangential dashpot.
+  enum class Bound { contact_time, rayleigh_time, normal_dashpot, tangential_dashpot };
   PetscReal dt = PETSC_MAX_REAL;  // the safe limit
   PetscReal contact_time = PETSC_MAX_REAL, rayleigh_time = PETSC_MAX_REAL;
+  PetscReal dashpot_step = PETSC_MAX_REAL;  // dt_c(z) of the binding pair's dashpots
   std::string pair;  // "particle-wall"
   PetscReal radius = 0.0, speed = 0.0;
-  bool rayleigh_binds = false;  // the Rayleigh time (not the contact time) sets dt
+  Bound binds = Bound::contact_time;
+  // What binds and the option that overrides it, e.g. "DEM Rayleigh time (raise
+  // -dem_dt_rayleigh_fraction to override)".
+  const char *reason() const;
 };
 
 class DemSystem {
@@ -157,6 +168,7 @@ class DemSystem {
   PetscReal contact_fraction_ = 0.2;
   PetscReal rayleigh_fraction_ = 1.0;
   PetscReal reference_speed_ = 1.0;
+  PetscReal dashpot_contacts_ = 1.5;
   bool forces_ready_ = false;
   // Set by step() when it has just found the list fresh for the current positions, so the
   // contact pass that follows need not scan them again; consumed by refresh_neighbors().
@@ -164,9 +176,18 @@ class DemSystem {
   PetscInt sort_interval_ = 1, next_sort_build_ = 0;
   CellGrid sort_grid_;
   std::vector<PetscInt> sort_members_;
-  // Cache of the step limit's per-material smallest radius and mass (this rank's), and the
+  // Cache of the step limit's per-material smallest radius and masses (this rank's), and the
   // store layout it was computed for.
-  std::vector<PetscReal> limit_radius_, limit_mass_;
+  // Smallest effective masses of a body's contacts, normal and tangential: m / mobility
+  // (contact_mobility; m and 2/7 m for a single sphere, whose contact point moves with its spin).
+  std::vector<PetscReal> limit_radius_, limit_mass_, limit_normal_mass_, limit_tangential_mass_;
+  // Per template and sphere: m times the largest motion of a contact point of the sphere under
+  // a unit normal and tangential force, an upper bound from the principal moments (src/dem/system.cpp).
+  struct ContactMobility {
+    PetscReal normal, tangential;
+  };
+  const ContactMobility &contact_mobility(std::int32_t template_index, std::int32_t sphere);
+  std::vector<std::vector<ContactMobility>> mobility_;
   std::uint64_t limit_layout_ = ~std::uint64_t(0);
   std::vector<PetscReal> limit_reduce_;
   PetscLogEvent contact_event_ = -1, integrate_event_ = -1;

@@ -63,6 +63,21 @@ class HertzMindlin final : public ContactLaw<HertzMindlin> {
                          PetscReal speed) const override {
     return 2.868 * std::pow(m * m / (R * p.effective_modulus * p.effective_modulus * speed), 0.2);
   }
+  // Eqs. (9, 11-14) at the elastic maximum overlap of a head-on impact at `speed`,
+  // d = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985, section 11.4). Springs and
+  // dashpots both grow as d^(1/4), so the deepest overlap gives the shortest stable step; the
+  // contacts of a bed at rest are far shallower (the Couette bed's floor: 1.6 % of a 1 m/s
+  // impact's overlap, their w and c/M 2.8 times lower), which covers their number (see
+  // DemSystem::step_limit).
+  LinearisedContact linearised(const PairProperties &pp, PetscReal R, PetscReal m,
+                               PetscReal speed) const override {
+    const Pair p = prepare(pp);
+    const PetscReal d =
+        std::pow(15.0 * m * speed * speed / (16.0 * pp.effective_modulus * std::sqrt(R)), 0.4);
+    const PetscReal root = std::sqrt(R * d);
+    const PetscReal sn = p.twice_modulus * root, cn = -p.damping * std::sqrt(sn * m);
+    return {sn, cn, p.eight_shear_modulus * root, cn * p.shear_root};
+  }
   bool rayleigh_limited() const override { return true; }
 };
 

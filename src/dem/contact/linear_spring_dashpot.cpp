@@ -83,6 +83,13 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot> {
     const PetscReal h = damping_ratio(p);
     return M_PI / (std::sqrt(normal_stiffness(p, R) / m) * std::sqrt(1.0 - h * h));
   }
+  // Eqs. (9-11) as they are (independent of the overlap).
+  LinearisedContact linearised(const PairProperties &p, PetscReal R, PetscReal m,
+                               PetscReal speed) const override {
+    const Pair q = prepare(p);
+    const PetscReal kn = normal_stiffness(p, R), cn = 2.0 * q.h * std::sqrt(m * kn);
+    return {kn, cn, q.shear_ratio * kn, cn * q.shear_ratio_root};
+  }
   // The linearised spring of eq. (9) is far softer than the material at its contact area.
   bool rayleigh_limited() const override { return false; }
 
