@@ -2,6 +2,7 @@
 // include/talus/coupling/drag_integration.hpp. Covered by tests/unit/drag_integration_test.cpp.
 #include "talus/coupling/drag_integration.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +58,41 @@ void advance_under_drag(DragIntegration scheme, PetscReal dt, std::span<const Pe
     if (!drag_force.empty()) drag_force[i] = mass[i] * (dv / dt - acceleration[i]);
     velocity[i] += dv;
   }
+}
+
+RotationalModes rotational_modes(const Eigen::Vector3d &inertia, const Eigen::Matrix3d &drag) {
+  RotationalModes m;
+  m.inertia_sqrt = inertia.cwiseSqrt();
+  const Eigen::Vector3d inv = m.inertia_sqrt.cwiseInverse();
+  const Eigen::Matrix3d a = inv.asDiagonal() * drag * inv.asDiagonal();
+  if (a.cwiseAbs().maxCoeff() == 0) return m;  // no drag (a single sphere: r = 0)
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(a);
+  m.vectors = eigen.eigenvectors();
+  // A null mode comes out as +-1e-16 of the largest rate: zero it (no drag along it).
+  const PetscReal largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
+  for (int k = 0; k < 3; ++k)
+    m.rate[k] = eigen.eigenvalues()[k] > 1e-12 * largest ? eigen.eigenvalues()[k] : 0.0;
+  return m;
+}
+
+Eigen::Vector3d advance_rotation_under_drag(DragIntegration scheme, PetscReal h,
+                                            const RotationalModes &modes,
+                                            const Eigen::Vector3d &torque,
+                                            Eigen::Vector3d *omega) {
+  const Eigen::Vector3d y0 = modes.vectors.transpose() * omega->cwiseProduct(modes.inertia_sqrt);
+  const Eigen::Vector3d g = modes.vectors.transpose() * torque.cwiseQuotient(modes.inertia_sqrt);
+  Eigen::Vector3d y1, mean;
+  for (int k = 0; k < 3; ++k) {
+    const PetscReal lambda = modes.rate[k];
+    const StepFactors f = drag_step_factors(scheme, lambda * h);
+    y1[k] = y0[k] - f.relax * y0[k] + f.forcing * h * g[k];
+    // dy/dt = g - lambda y: the mean y the scheme's drag corresponds to; without drag the
+    // mode's mean does not enter any force (omega x r_i = 0 along it).
+    mean[k] = lambda > 0 ? (g[k] - (y1[k] - y0[k]) / h) / lambda : 0.5 * (y0[k] + y1[k]);
+  }
+  *omega = (modes.vectors * y1).cwiseQuotient(modes.inertia_sqrt);
+  return (modes.vectors * mean).cwiseQuotient(modes.inertia_sqrt);
 }
 
 PetscReal min_response_time(std::span<const PetscReal> beta, std::span<const PetscReal> mass) {

@@ -143,7 +143,7 @@ PetscErrorCode MomentumExchange::update_fluid_fraction(const SphereView &spheres
                                                        Vec fluid_fraction) {
   PetscFunctionBeginUser;
   PetscCall(kernel_.solid_fraction(layout_, spheres.position, spheres.radius, scalar_local_,
-                                   fluid_fraction));
+                                   fluid_fraction, spheres.volume_share));
   PetscCall(smoother_.smooth(fluid_fraction));
   PetscReal phi_max, d_max = 0.0;
   PetscCall(VecMax(fluid_fraction, nullptr, &phi_max));  // collective: the global maximum
@@ -222,7 +222,9 @@ PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
     reynolds_[p] = drag::slip_reynolds(fluid_density, diameter_[p],
                                        (u_f_[p] - velocities[p]).norm(), fluid_viscosity);
     // Archimedes' force needs gravity: set in kick().
-    f_pres_[p] = pressure_force ? pressure_gradient_force(diameter_[p], grad_p_[p]) : Vec3::Zero();
+    f_pres_[p] = pressure_force
+                     ? (spheres.share(p) * pressure_gradient_force(diameter_[p], grad_p_[p])).eval()
+                     : Vec3::Zero();
     // The displaced liquid's response to a change of the particle's velocity (exchange.hpp).
     const PetscReal eps = eps_p_[p], phi = 1.0 - eps;
     // The last step's u_f and grad p answer the displacement of the spheres over that step,
@@ -235,8 +237,8 @@ PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
     v_ref_[p] = mean ? *mean : velocities[p];
     c_drag_[p] = implicit_displacement_ ? phi / eps : 0.0;
     c_pressure_[p] = implicit_displacement_ && pressure_force ? phi / (eps * eps) : 0.0;
-    m_eff_[p] =
-        spheres.mass[p] + added_mass(forces_.virtual_mass_coefficient, diameter_[p], fluid_density);
+    m_eff_[p] = spheres.mass[p] + spheres.share(p) * added_mass(forces_.virtual_mass_coefficient,
+                                                                 diameter_[p], fluid_density);
   }
   const drag::DragInput in{reynolds_, eps_p_, diameter_, rho_, mu_};
   PetscCall(drag_->particle_coefficients(in, beta_));
@@ -257,7 +259,7 @@ PetscErrorCode MomentumExchange::kick(const SphereView &spheres, PetscReal h, co
   const bool archimedes = forces_.buoyancy == FluidForces::Buoyancy::archimedes;
   PetscReal tau_min = PETSC_MAX_REAL;
   for (std::size_t p = 0; p < n; ++p) {
-    if (archimedes) f_pres_[p] = buoyancy_force(diameter_[p], rho_f_, gravity);
+    if (archimedes) f_pres_[p] = spheres.share(p) * buoyancy_force(diameter_[p], rho_f_, gravity);
     // Drag against the effective fluid velocity with the displacement response (exchange.hpp).
     const PetscReal c = c_drag_[p] + c_pressure_[p];
     beta_eff_[p] = beta_[p] * (1.0 + c);

@@ -127,7 +127,6 @@ PetscErrorCode CoupledBox::initial_state() {
   // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
   PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
 
-  PetscCall(check_single_spheres());
   PetscCall(dem_exchange_.setup(decomposition_));
   PetscCall(parallel::initial_rebuild(dem_, dem_exchange_, 0));
   PetscCall(connect_dem());
@@ -152,28 +151,23 @@ PetscErrorCode CoupledBox::place_body(dem::NewBody b) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode CoupledBox::check_single_spheres() const {
-  const auto &particles = dem_.particles();
-  PetscFunctionBeginUser;
-  PetscInt extra = particles.owned_spheres() - particles.owned_bodies();
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &extra, 1, MPIU_INT, MPI_SUM, ctx_.comm));
-  PetscCheck(extra == 0, ctx_.comm, PETSC_ERR_USER_INPUT,
-             "The coupled scenes take single spheres, but some bodies are clumps (%" PetscInt_FMT
-             " spheres more than bodies): give -dem_shapes sphere (clumps need their spheres' "
-             "drag summed per body, which the unresolved coupling does not do yet)",
-             extra);
-  PetscFunctionReturn(PETSC_SUCCESS);
+bool CoupledBox::clumps() const {
+  const auto &templates = dem_.particles().templates();
+  return std::any_of(templates.begin(), templates.end(),
+                     [](const dem::BodyTemplate &t) { return !t.is_single_sphere(); });
 }
 
-PetscErrorCode CoupledBox::sphere_view(coupling::SphereView *view) const {
+PetscErrorCode CoupledBox::sphere_view(coupling::SphereView *view) {
+  if (clumps()) return body_spheres_.view(dem_.particles(), view);
   return coupling::single_sphere_view(dem_.particles(), view);
 }
 
 PetscErrorCode CoupledBox::sample(const coupling::SphereView &view) {
   auto &b = dem_.particles().bodies();
   PetscFunctionBeginUser;
-  PetscCall(coupling_.sample_fluid(view, std::span<const dem::Vec3>(b.velocity.data(), view.size()),
-                                   velocity_local_, pressure_local_, rho_f_, mu_f_));
+  const auto velocities = clumps() ? body_spheres_.velocities(dem_.particles())
+                                   : std::span<const dem::Vec3>(b.velocity.data(), view.size());
+  PetscCall(coupling_.sample_fluid(view, velocities, velocity_local_, pressure_local_, rho_f_, mu_f_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -202,6 +196,10 @@ PetscErrorCode CoupledBox::connect_dem() {
     coupling::SphereView view;
     PetscFunctionBeginUser;
     PetscCall(sphere_view(&view));
+    if (clumps()) {
+      PetscCall(coupling_.kick_bodies(view, b, dem_.particles().owned_bodies(), h, dem_.gravity()));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     const std::size_t n = view.size();
     PetscCall(coupling_.kick(view, h, dem_.gravity(), std::span<const dem::Vec3>(b.force.data(), n),
                              std::span<dem::Vec3>(b.velocity.data(), n)));
@@ -268,7 +266,6 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   // 2. The fluid at the spheres, held over the step.
   PetscCall(PetscLogStagePush(coupling_stage_));
   if (eps_bodies_ != body_count()) {
-    PetscCall(check_single_spheres());
     PetscCall(sphere_view(&view));
     PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
   }

@@ -61,8 +61,13 @@ foreach(np 2 4)
                       -fluidised_bed_average_from 0
                  LABELS verification CHECK CouplingCheck.MomentumBalance*)
 endforeach()
-# Clumps are refused at start-up with the option to change (their drag is not summed per body).
-talus_add_failure_test(NAME coupling_clumps_refused
-                       ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
-                            -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape
-                       MESSAGE "The coupled scenes take single spheres, but some bodies are clumps .* give -dem_shapes sphere")
+# Clumps (cases/shapes/rounded.shape: nine overlapping spheres per body) poured into the
+# fluidised bed on 1 and 2 ranks: each sphere's drag and buoyancy summed to its body
+# (MomentumExchange::kick_bodies), momentum balance to round-off while clumps migrate.
+foreach(np 1 2)
+  talus_add_case(NAME fluidised_bed_clumps.np${np} NP ${np}
+                 ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts -t_final 0.06
+                      -fluidised_bed_average_from 0
+                      -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape
+                 LABELS verification CHECK CouplingCheck.MomentumBalance*)
+endforeach()

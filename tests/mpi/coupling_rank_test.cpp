@@ -9,6 +9,7 @@
 #include <random>
 
 #include "coupling_test_support.hpp"
+#include "talus/coupling/body_spheres.hpp"
 #include "talus/coupling/exchange.hpp"
 #include "talus/coupling/smoothing.hpp"
 #include "talus/coupling/void_fraction.hpp"
@@ -113,7 +114,8 @@ TEST(CouplingRankInvariance, CentreSolidFraction) {
 // the momentum source field equals the one-rank field (natural order, to round-off) and its
 // total balances the particles' drag impulse summed over ranks (1e-12 relative), with the
 // explicit displacement (with the implicit one the particles' displacement share is the fluid's
-// own K term, not S: tests/unit/coupling_exchange_test.cpp, MomentumBalancesToRoundOff).
+// own K term, not S: tests/unit/coupling_exchange_test.cpp, MomentumBalancesToRoundOff); also
+// with clumps (half the bodies two-sphere clumps, spinning, kicked by kick_bodies).
 namespace exchange_test {
 
 using talus::coupling::MomentumExchange;
@@ -125,7 +127,9 @@ struct Result {
   PetscReal fluid[3] = {0, 0, 0}, particles[3] = {0, 0, 0};
 };
 
-void run(MPI_Comm comm, bool keep_owned_only, Result *res) {
+// The bodies: single spheres, or (clumps) a mix of spheres and two-sphere clumps whose spheres
+// reach across rank boundaries, each body on the rank owning its centre.
+void run(MPI_Comm comm, bool keep_owned_only, bool clumps, Result *res) {
   PetscOptionsInsertString(nullptr,
                            "-drag_model di_felice -coupling_smoothing_length 0.015 "
                            "-coupling_smoothing_ksp_rtol 1e-14 -coupling_buoyancy archimedes "
@@ -143,12 +147,13 @@ void run(MPI_Comm comm, bool keep_owned_only, Result *res) {
   std::uniform_real_distribution<PetscReal> u(0.0, 1.0);
   std::vector<Vec3> x, v;
   std::vector<PetscReal> r, m;
+  std::vector<int> index;  // in the list of all ranks: what a body's shape and spin follow
   for (int p = 0; p < 300; ++p) {
     const Vec3 c(0.12 * u(rng), 0.10 * u(rng), 0.08 * u(rng));
     const PetscReal radius = 0.001 + 0.004 * u(rng);
     const Vec3 vel(0.02 * u(rng), 0.0, -0.01 * u(rng));
     if (keep_owned_only && !layout.owns_point(c)) continue;
-    x.push_back(c), r.push_back(radius), v.push_back(vel);
+    x.push_back(c), r.push_back(radius), v.push_back(vel), index.push_back(p);
     m.push_back(2500 * 4.0 / 3.0 * PETSC_PI * radius * radius * radius);
   }
   // A smooth analytic fluid velocity and a hydrostatic pressure, the same whatever the layout.
@@ -179,18 +184,58 @@ void run(MPI_Comm comm, bool keep_owned_only, Result *res) {
   DMGlobalToLocal(ex.vector_dm(), vel, INSERT_VALUES, vel_local);
   DMGlobalToLocal(res->dm, p, INSERT_VALUES, p_local);
 
-  const SphereView view{x, r, m};
+  SphereView view{x, r, m};
   const PetscReal dt_f = 2e-3;
   const Vec3 g(0, 0, -9.81);
+  talus::dem::ParticleStore store;
+  talus::coupling::BodySpheres body_spheres;
+  if (clumps) {
+    talus::dem::BodyTemplate pair;  // two touching spheres of diameter 1/2^(1/3), on x
+    const PetscReal a = 0.5 / std::cbrt(2.0);
+    pair.name = "pair";
+    pair.sphere_offsets = {Vec3(-a, 0, 0), Vec3(a, 0, 0)};
+    pair.sphere_radii = {a, a};
+    pair.unit_volume = PETSC_PI / 6;
+    const PetscReal m_s = PETSC_PI / 12;
+    pair.unit_principal_moments = Vec3(0.8 * m_s * a * a, 2.8 * m_s * a * a, 2.8 * m_s * a * a);
+    const std::int32_t t = store.add_template(pair);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const int q = index[k];
+      talus::dem::NewBody nb;
+      nb.id = static_cast<std::int64_t>(q);
+      nb.template_index = q % 2 ? t : 0;
+      nb.diameter = 2 * r[k];
+      nb.density = 2500;
+      nb.position = x[k];
+      nb.velocity = v[k];
+      nb.orientation =
+          talus::dem::Quat(1.0, 0.3 * (q % 5), 0.2 * (q % 3), 0.1 * (q % 7)).normalized();
+      nb.angular_velocity = Vec3(5.0 * (q % 3), -3.0, 2.0 * (q % 4));
+      ASSERT_EQ(store.add_body(nb), 0);
+    }
+    ASSERT_EQ(body_spheres.view(store, &view), 0);
+  }
   ASSERT_EQ(ex.update_fluid_fraction(view, eps), 0);
-  ASSERT_EQ(ex.sample_fluid(view, v, vel_local, p_local, 1400, 0.84), 0);
-  const std::vector<Vec3> v0 = v;
-  for (int n = 0; n < 8; ++n) ASSERT_EQ(ex.kick(view, dt_f / 8, g, {}, v), 0);
-  // Archimedes' force (set by kick; not returned to the fluid).
-  const std::vector<Vec3> f_pres(ex.pressure_force().begin(), ex.pressure_force().end());
+  auto &bodies = store.bodies();
+  const std::span<Vec3> velocity = clumps ? std::span<Vec3>(bodies.velocity) : std::span<Vec3>(v);
+  ASSERT_EQ(ex.sample_fluid(view, clumps ? body_spheres.velocities(store) : v, vel_local, p_local,
+                            1400, 0.84),
+            0);
+  const std::vector<Vec3> v0(velocity.begin(), velocity.end());
+  for (int n = 0; n < 8; ++n)
+    ASSERT_EQ(clumps ? ex.kick_bodies(view, bodies, store.owned_bodies(), dt_f / 8, g)
+                     : ex.kick(view, dt_f / 8, g, {}, v),
+              0);
+  // Archimedes' force (set by kick; not returned to the fluid), summed over each body's spheres.
+  const auto f_pres = ex.pressure_force();
   PetscReal local[3] = {0, 0, 0};
-  for (std::size_t q = 0; q < x.size(); ++q) {
-    const Vec3 drag = m[q] * (v[q] - v0[q]) - (f_pres[q] + m[q] * g) * dt_f;
+  for (std::size_t q = 0; q < velocity.size(); ++q) {
+    const PetscInt first = clumps ? bodies.first_sphere[q] : static_cast<PetscInt>(q);
+    const PetscInt last = clumps ? first + bodies.sphere_count[q] : first + 1;
+    Vec3 pressure = Vec3::Zero();
+    for (PetscInt p = first; p < last; ++p) pressure += f_pres[p];
+    const PetscReal mass = clumps ? bodies.mass[q] : m[q];
+    const Vec3 drag = mass * (velocity[q] - v0[q]) - (pressure + mass * g) * dt_f;
     for (int c = 0; c < 3; ++c) local[c] += drag[c];
   }
   MPI_Allreduce(local, res->particles, 3, MPIU_REAL, MPI_SUM, comm);
@@ -206,9 +251,9 @@ void run(MPI_Comm comm, bool keep_owned_only, Result *res) {
   for (Vec *w : {&vel, &vel_local, &p, &p_local, &eps, &source, &coefficient}) VecDestroy(w);
 }
 
-TEST(CouplingParallelExchange, SourceIsRankInvariantAndBalances) {
+void check_rank_invariance(bool clumps) {
   Result par;
-  run(PETSC_COMM_WORLD, true, &par);
+  run(PETSC_COMM_WORLD, true, clumps, &par);
   const PetscReal scale = std::hypot(par.particles[0], par.particles[1], par.particles[2]);
   ASSERT_GT(scale, 0.0);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(par.fluid[c], -par.particles[c], 1e-12 * scale) << c;
@@ -222,7 +267,7 @@ TEST(CouplingParallelExchange, SourceIsRankInvariantAndBalances) {
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   if (rank == 0) {
     Result ser;
-    run(PETSC_COMM_SELF, false, &ser);
+    run(PETSC_COMM_SELF, false, clumps, &ser);
     PetscReal largest, worst;
     VecNorm(ser.source_natural, NORM_INFINITY, &largest);
     VecAXPY(ser.source_natural, -1.0, on_zero);
@@ -236,6 +281,13 @@ TEST(CouplingParallelExchange, SourceIsRankInvariantAndBalances) {
   VecDestroy(&on_zero);
   VecDestroy(&par.source_natural);
   DMDestroy(&par.dm);
+}
+
+TEST(CouplingParallelExchange, SourceIsRankInvariantAndBalances) { check_rank_invariance(false); }
+// Clumps: every fluid force of a body whose spheres reach into other ranks' cells is computed
+// and returned once, by its owner (coupling/body_spheres.hpp).
+TEST(CouplingParallelExchange, ClumpSourceIsRankInvariantAndBalances) {
+  check_rank_invariance(true);
 }
 
 }  // namespace exchange_test

@@ -27,50 +27,7 @@ using talus::coupling::MomentumExchange;
 using talus::coupling::SphereView;
 using talus::coupling::Vec3;
 
-struct Scene {
-  DM dm = nullptr;
-  CellLayout layout;
-  Vec eps = nullptr, pressure = nullptr, pressure_local = nullptr, velocity = nullptr,
-      velocity_local = nullptr, source = nullptr, coefficient = nullptr;
-  MomentumExchange exchange;
-  Scene(std::array<PetscInt, 3> cells, std::array<PetscReal, 3> length,
-        std::array<bool, 3> periodic, const char *options) {
-    PetscOptionsInsertString(nullptr, options);
-    EXPECT_EQ(talus::test::make_cell_grid(PETSC_COMM_SELF, cells, length, periodic, &dm, &layout),
-              0);
-    EXPECT_EQ(exchange.set_from_options(PETSC_COMM_SELF), 0);
-    EXPECT_EQ(exchange.setup(layout), 0);
-    DMCreateGlobalVector(dm, &eps);
-    DMCreateGlobalVector(dm, &pressure);
-    DMCreateGlobalVector(dm, &coefficient);
-    DMCreateLocalVector(dm, &pressure_local);
-    DMCreateGlobalVector(exchange.vector_dm(), &velocity);
-    DMCreateGlobalVector(exchange.vector_dm(), &source);
-    DMCreateLocalVector(exchange.vector_dm(), &velocity_local);
-    PetscOptionsClear(nullptr);
-  }
-  ~Scene() {
-    for (Vec *v :
-         {&eps, &pressure, &pressure_local, &velocity, &velocity_local, &source, &coefficient})
-      VecDestroy(v);
-    DMDestroy(&dm);
-  }
-  // Hydrostatic pressure rho_f |g| (top - z) in every cell.
-  void hydrostatic(PetscReal rho_f, PetscReal g) {
-    PetscScalar ***p;
-    DMDAVecGetArray(dm, pressure, &p);
-    const PetscReal top = layout.origin[2] + layout.cells[2] * layout.spacing[2];
-    for (PetscInt k = 0; k < layout.cells[2]; ++k)
-      for (PetscInt j = 0; j < layout.cells[1]; ++j)
-        for (PetscInt i = 0; i < layout.cells[0]; ++i)
-          p[k][j][i] = rho_f * g * (top - layout.centre(2, k));
-    DMDAVecRestoreArray(dm, pressure, &p);
-  }
-  void to_local() {
-    DMGlobalToLocal(dm, pressure, INSERT_VALUES, pressure_local);
-    DMGlobalToLocal(exchange.vector_dm(), velocity, INSERT_VALUES, velocity_local);
-  }
-};
+using Scene = talus::test::ExchangeScene;
 
 void check_balance(const char *options) {
   Scene s({10, 8, 6}, {0.10, 0.08, 0.06}, {true, false, false}, options);

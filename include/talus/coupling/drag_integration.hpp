@@ -20,6 +20,22 @@
 // For a clump, pass the body mass, the sum of its spheres' beta_p and their beta-weighted mean
 // fluid velocity; with virtual mass, the mass plus the added mass.
 //
+// A clump's rotation (advance_rotation_under_drag): in the body (principal) frame, with the
+// sphere offsets r_i and the translational velocity v held over the kick,
+//     I d(omega)/dt = T - B omega,   T = sum_i r_i x (beta_i (u_i - v) + F_i),
+//     B = sum_i beta_i (|r_i|^2 1 - r_i r_i^T)   (symmetric, positive semi-definite),
+// the drag of every sphere moving with omega x r_i. In z = I^(1/2) omega the system is
+// dz/dt = I^(-1/2) T - A z, A = I^(-1/2) B I^(-1/2) symmetric: along each eigenvector of A
+// (rate lambda_k >= 0) it is the scalar equation above with 1/tau = lambda_k, so every scheme
+// is applied mode by mode with the same r, s factors (exact per mode with `exponential`,
+// stable for any step with `implicit` and `exponential`; explicit needs h <= 2 / lambda_max).
+// A mode with lambda = 0 (a dumbbell spinning about its axis) feels no drag at all: then
+// omega x r_i = 0 for every sphere. The gyroscopic term and the rotation of the frame within a
+// kick are left to the DEM's free-rotor drift. The translation (kick_bodies) then uses the
+// sub-step's mean omega, so the coupled 6 x 6 drag is taken as one block Gauss-Seidel sweep:
+// both blocks implicit, the cross terms (sum_i beta_i r_i, zero for a symmetric clump) lagged,
+// which stays a contraction for h / tau -> infinity (tests/unit/coupling_clump_test.cpp).
+//
 // Option: -coupling_drag_integration explicit|implicit|exponential (default exponential); with
 // explicit, check_drag_step refuses a step above 2 tau before the run goes wrong.
 // Covered by tests/unit/drag_integration_test.cpp (the explicit scheme's failure above
@@ -55,6 +71,22 @@ void advance_under_drag(DragIntegration scheme, PetscReal dt, std::span<const Pe
                         std::span<const Eigen::Vector3d> fluid_velocity,
                         std::span<const Eigen::Vector3d> acceleration,
                         std::span<Eigen::Vector3d> velocity, std::span<Eigen::Vector3d> drag_force);
+
+// Rotational drag modes of a body: principal moments I and the drag tensor B (body frame).
+struct RotationalModes {
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();             // lambda_k (1/s), >= 0
+  Eigen::Matrix3d vectors = Eigen::Matrix3d::Identity();      // orthonormal eigenvectors of A
+  Eigen::Vector3d inertia_sqrt = Eigen::Vector3d::Ones();     // I^(1/2)
+  PetscReal fastest() const { return rate.maxCoeff(); }
+};
+RotationalModes rotational_modes(const Eigen::Vector3d &inertia, const Eigen::Matrix3d &drag);
+// Advances the body-frame angular velocity over h under torque T and the modes' drag;
+// returns the mean angular velocity over the step that the scheme's drag torque corresponds
+// to: the drag torque received is -B times it (as v_mean for the translation).
+Eigen::Vector3d advance_rotation_under_drag(DragIntegration scheme, PetscReal h,
+                                            const RotationalModes &modes,
+                                            const Eigen::Vector3d &torque,
+                                            Eigen::Vector3d *omega);
 
 // The shortest particle response time m / beta_p on this rank (PETSC_MAX_REAL without drag).
 PetscReal min_response_time(std::span<const PetscReal> beta, std::span<const PetscReal> mass);

@@ -2,7 +2,8 @@
 // ../shared/papers/004, eqs. 1, 4, 5; CFDEM's "model A"): what the particles feel from the
 // fluid, how their drag is integrated over the DEM sub-steps, and what the fluid gets back.
 //
-// Per fluid step of length dt_f, for the owned spheres (single-sphere bodies):
+// Per fluid step of length dt_f, for the owned spheres (of single-sphere bodies, or of clumps:
+// then each sphere's forces are summed to its body, kick_bodies, src/coupling/exchange_bodies.cpp):
 //  1. update_fluid_fraction: solid fraction phi from the spheres (ParticleKernel), smoothed
 //     (Smoother, -coupling_smoothing_length), fluid fraction eps = 1 - phi;
 //  2. sample_fluid: at every sphere the fluid fraction (kernel weights), the fluid velocity u_f
@@ -101,13 +102,18 @@ struct SphereView {
   // Body ids per sphere, or empty: then the implicit displacement linearises about the
   // velocity at sampling instead of the last step's mean velocity (see MeanVelocities).
   std::span<const std::int64_t> id = {};
+  // Per sphere, or empty (all 1): the factor on the sphere's volume in the solid fraction, the
+  // buoyancy and the added mass. The spheres of a clump overlap; each counts for its volume
+  // times V_body / sum_j V_j, so the clump displaces its own volume (BodySpheres).
+  std::span<const PetscReal> volume_share = {};
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t p) const { return !flags.empty() && (flags[p] & dem::kFrozen); }
+  PetscReal share(std::size_t p) const { return volume_share.empty() ? 1.0 : volume_share[p]; }
 };
 
 // The owned spheres of a store whose owned bodies are all single spheres (sphere p belongs to
-// body p; masses are the bodies'). A clump is an error: clumps need their spheres' drag summed
-// per body, which this exchange does not do yet. Velocities to kick: the first
+// body p; masses are the bodies'). A clump is an error here: stores with clumps are viewed by
+// BodySpheres (body_spheres.hpp) and kicked by kick_bodies. Velocities to kick: the first
 // store.owned_bodies() entries of store.bodies().velocity.
 PetscErrorCode single_sphere_view(const dem::ParticleStore &store, SphereView *view);
 
@@ -151,6 +157,15 @@ class MomentumExchange {
   // explicit-scheme check).
   PetscErrorCode kick(const SphereView &spheres, PetscReal h, const Vec3 &gravity,
                       std::span<const Vec3> other_force, std::span<Vec3> velocities);
+  // Step 3 for rigid bodies that may be clumps (src/coupling/exchange_bodies.cpp): `spheres`
+  // are the owned spheres of the first `owned` bodies, in body order (BodySpheres), sampled
+  // with their velocities v + omega x r. Each sphere's drag, pressure-gradient (or Archimedes')
+  // force and added mass are summed to its body, as force and as torque r x F about the body's
+  // centre; the body's velocity, angular momentum and angular velocity are advanced over h
+  // (bodies.force: the contact force; the contact torque is the DEM's kick_rotation). How the
+  // rotation is integrated: drag_integration.hpp, advance_rotation_under_drag. Collective.
+  PetscErrorCode kick_bodies(const SphereView &spheres, dem::Bodies &bodies, PetscInt owned,
+                             PetscReal h, const Vec3 &gravity);
   // Step 4: source (global, vector_dm) and coefficient (global, layout.dm); resets the impulses.
   PetscErrorCode exchange_fields(const SphereView &spheres, PetscReal dt_fluid, Vec source,
                                  Vec coefficient);
@@ -201,6 +216,11 @@ class MomentumExchange {
   std::vector<PetscReal> c_drag_, c_pressure_, beta_eff_;
   std::vector<Vec3> u_f_, grad_p_, f_pres_, accel_, drag_force_, start_velocity_, impulse_;
   std::vector<Vec3> v_ref_, u_eff_;
+  // Per body (kick_bodies): summed drag coefficient, effective mass, beta-weighted effective
+  // fluid velocity, acceleration, drag force; mean angular velocity over the sub-step (world).
+  std::vector<PetscReal> body_beta_, body_m_eff_;
+  std::vector<Vec3> body_u_, body_accel_, body_drag_, body_omega_mean_;
+  std::vector<RotationalModes> body_modes_;
   // Mean velocities over fluid steps by body id, for v_ref: the step in progress (sum of
   // h v over the kicks so far, per sphere, with what was carried over a re-ordering by id)
   // and the last completed step's, held in the order of its spheres.

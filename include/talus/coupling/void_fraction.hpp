@@ -82,10 +82,13 @@ class ParticleKernel {
                         std::span<PetscReal> out) const;
 
   // Solid volume fraction of every cell into `solid_fraction` (a global vector of layout.dm)
-  // from this rank's owned spheres; `work` is a local vector of layout.dm.
+  // from this rank's owned spheres; `work` is a local vector of layout.dm. `volume_share`
+  // (one factor per sphere, or empty: all 1) scales each sphere's volume: the spheres of a
+  // clump overlap, and each gives its volume times V_body / sum_j V_j, so a clump puts its
+  // own volume into the cells (exchange.hpp, SphereView::volume_share).
   PetscErrorCode solid_fraction(const CellLayout &layout, std::span<const Vec3> centres,
-                                std::span<const PetscReal> radii, Vec work,
-                                Vec solid_fraction) const;
+                                std::span<const PetscReal> radii, Vec work, Vec solid_fraction,
+                                std::span<const PetscReal> volume_share = {}) const;
 
  private:
   template <class F>

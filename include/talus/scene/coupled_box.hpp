@@ -70,6 +70,7 @@
 #include <string>
 #include <vector>
 
+#include "talus/coupling/body_spheres.hpp"
 #include "talus/coupling/exchange.hpp"
 #include "talus/dem/insertion.hpp"
 #include "talus/dem/output.hpp"
@@ -118,8 +119,9 @@ class CoupledBox : public FluidBox {
   PetscErrorCode place_body(dem::NewBody b);
   // Bodies in the run, all ranks: inserted + placed - removed.
   PetscInt body_count() const { return insertion_.inserted() + placed_ - removal_.removed(); }
-  // The owned spheres as the exchange sees them (single-sphere bodies).
-  PetscErrorCode sphere_view(coupling::SphereView *view) const;
+  // The owned spheres as the exchange sees them (single-sphere bodies, or the spheres of
+  // clumps when any template has several: coupling/body_spheres.hpp).
+  PetscErrorCode sphere_view(coupling::SphereView *view);
   PetscReal fluid_density() const { return rho_f_; }
   PetscReal fluid_viscosity() const { return mu_f_; }
   // Mean pressure of the cells of layer k along `axis` (collective).
@@ -143,13 +145,15 @@ class CoupledBox : public FluidBox {
   PetscErrorCode add_box_walls(int wall_material);
   PetscErrorCode connect_dem();
   PetscErrorCode sample(const coupling::SphereView &view);
-  // Collective: clumps are refused at start-up and after insertions, naming -dem_shapes.
-  PetscErrorCode check_single_spheres() const;
+  // Whether any body template has several spheres (the same on every rank: the templates come
+  // from -dem_shapes): then the exchange works per sphere and kicks per body (kick_bodies).
+  bool clumps() const;
   PetscErrorCode update_fluid_fraction();
   PetscErrorCode max_particle_speed(PetscReal *speed) const;
   parallel::DemState dem_state() { return {dem_, dem_exchange_, insertion_, removal_}; }
 
   Vec velocity_local_ = nullptr, pressure_local_ = nullptr;  // ghosted copies for sampling
+  coupling::BodySpheres body_spheres_;
   io::FieldWriter coupling_writer_;
   dem::ParticleOutput particle_writer_;
   std::string material_, wall_material_;
