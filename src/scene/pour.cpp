@@ -13,8 +13,8 @@
 //          -pour_periodic_x: periodic in x instead of the two x walls.
 // Bulk packing fraction, as in.settle measures it: the volume of the bodies whose centre lies
 // in the core box 2 d from the side walls, 2 d above the floor and 3 d below the highest centre
-// (d = largest size class; 20, 20 and 30 mm in in.settle), over the core's volume; and the bed
-// fraction, all bodies over L^2 (z_max + d/2).
+// (d = largest size class; 20, 20 and 30 mm in in.settle), over the core's volume (NaN when the
+// bed is too thin to have a core); and the bed fraction, all bodies over L^2 (z_max + d/2).
 // Output: pour.csv in -output_dir, one row: count, width, zmax, n_core, phi_core, phi_bed,
 // spheres, steps, seconds, sphere_steps_per_s, settle_steps, settle_seconds,
 // settled_sphere_steps_per_s, neighbor_builds (neighbour-list builds, most of any rank; in
@@ -49,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -315,7 +316,10 @@ class PourScene final : public Scene {
       sums[1] += v;
     }
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPIU_REAL, MPI_SUM, ctx_.comm));
-    const PetscReal phi_core = core.empty() ? 0.0 : sums[1] / core.volume();
+    // A bed thinner than 5 d has no core (the 10:1 polydisperse benchmark pour: 47 mm of bed
+    // under 30 mm grains): NaN, not a fraction of nothing that reads as a packing.
+    const PetscReal phi_core =
+        core.empty() ? std::numeric_limits<PetscReal>::quiet_NaN() : sums[1] / core.volume();
     const PetscReal phi_bed = sums[2] / (width_ * width_ * (zmax + 0.5 * d_max));
     // The slowest rank sets the pace.
     double seconds[2] = {pour_.seconds + settled_.seconds, settled_.seconds};

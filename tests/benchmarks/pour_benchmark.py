@@ -10,7 +10,9 @@ Runs, each on one rank unless --np says otherwise:
 and reports sphere-steps per second (spheres x steps / wall time of the time steps; LIGGGHTS:
 its "Loop time" of the pour+settle and settled runs, insertion excluded on both sides), the
 CPU-time rates (user + sys of the whole process, less sensitive to a loaded machine), and the
-bulk packing fractions of both codes (in.settle's core-box measure).
+bulk packing fractions of both codes (in.settle's core-box measure; the 10:1 pour's bed, 47 mm
+under 30 mm grains, is too thin for that core box, 5 d_max high: its phi_core is nan and only
+its bed fraction, all grains over L^2 (z_max + d_max/2), is reported).
 The last line reads
   sphere-steps/s talus=<rate> liggghts=<rate> ratio=<talus/liggghts>
 for the 10,000-sphere pour on one rank.
@@ -57,7 +59,7 @@ def run_talus(talus, np_, args, label):
     print(f"talus    {label:28s} spheres={row['spheres']:.0f} steps={row['steps']:.0f} "
           f"loop={row['seconds']:.2f}s sphere-steps/s={row['sphere_steps_per_s']:.4g} "
           f"(settled {row['settled_sphere_steps_per_s']:.4g}, per CPU-second "
-          f"{row['cpu_rate']:.4g}) phi_core={row['phi_core']:.4f} "
+          f"{row['cpu_rate']:.4g}) phi_core={row['phi_core']:.4f} phi_bed={row['phi_bed']:.4f} "
           f"pairs/sphere={row['pairs_per_sphere']:.2f} contacts/sphere={row['contacts_per_sphere']:.2f}",
           flush=True)
     return row
@@ -112,7 +114,8 @@ def main():
     us = lambda r: 1e6 / r["sphere_steps_per_s"]
     print(f"polydisperse 10:1 against monodisperse N=10000: pairs/sphere "
           f"{poly['pairs_per_sphere']:.2f} vs {t10['pairs_per_sphere']:.2f}, time per sphere-step "
-          f"{us(poly):.3f} us vs {us(t10):.3f} us (ratio {us(poly) / us(t10):.2f})", flush=True)
+          f"{us(poly):.3f} us vs {us(t10):.3f} us (ratio {us(poly) / us(t10):.2f}), "
+          f"bed fraction {poly['phi_bed']:.4f} vs {t10['phi_bed']:.4f}", flush=True)
     run_talus(a.talus, 1, ["-pour_count", "1250", "-pour_width", "0.20",
                            "-dem_size_diameters", "0.012",
                            "-dem_shapes", "${TALUS_DIR}/cases/shapes/elongated.shape",
