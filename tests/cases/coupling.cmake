@@ -25,7 +25,7 @@ endforeach()
 # before it diverges (it amplifies the velocity error by |1 - h/tau| > 1 per kick); the
 # exponential and implicit integrations are stable and reach the terminal velocity.
 set(_stiff -options_file ${_cpl}/settling/settling_stokes.opts -dt_max 2.5e-3 -coupled_dem_dt 2.5e-3
-           -dem_dt_rayleigh_fraction 1000 -dem_dt_contact_fraction 1000)
+           -dem_dt_rayleigh_fraction 1000 -dem_dt_contact_fraction 1000 -dem_dt_dashpot_contacts 1e-6)
 talus_add_failure_test(NAME coupling_explicit_drag_stiff
                        ARGS ${_stiff} -coupling_drag_integration explicit
                        MESSAGE "exceeds twice the shortest particle response time .* where explicit drag integration \\(-coupling_drag_integration explicit\\) diverges")

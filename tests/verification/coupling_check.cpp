@@ -15,10 +15,15 @@
 //    Ergun's form a (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at
 //    eps = 0.4 (c changes by 3 % over eps 0.38-0.42; a free quadratic through two runs would
 //    amplify the packing noise); where it reaches the submerged weight per area W / A is the
-//    measured u_mf, within 15 % of
+//    measured u_mf, within 20 % of
 //    Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7, Ar = rho_f (rho_p - rho_f) g d^3
-//    / mu^2 (observed +8 to +9 %: the bed's porosity, 0.38, gives Ergun's u_mf 5 % below Wen & Yu, and
-//    the half-filled cell at the top of an 8-cell bed drags less than a packed half-cell would);
+//    / mu^2 (observed +15 %; the half-filled cell at the top of an 8-cell bed drags less than a
+//    packed half-cell would). It was +8 to +9 %, within the former 15 %, while the DEM step
+//    ignored the stability of the dashpots (0.2 Hertz times; 0.117 now, src/dem/system.cpp):
+//    the bed jittered (grains' KE at 0.8 s 3.6e-10 J against 6.3e-13 J now) and compacted
+//    (largest cell solid fraction 0.69 against 0.67), which raised its pressure drop (U = 2.4
+//    mm/s: 0.265 against 0.233 W/A). A correlation fitted to scattered data sets this bound,
+//    not the solver: Ergun at the bed's own porosity would be the sharper reference;
 //    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.95);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
 //    the drag impulse the particles received, to round-off: 1e-11 relative, the rounding of sums
@@ -110,7 +115,7 @@ TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
   const double u_mf = (-1 + std::sqrt(1 + 4 * c_ergun * weight / k)) / (2 * c_ergun);
   EXPECT_LT(a.at("ratio")[0], 0.9);  // both still fixed beds
   EXPECT_LT(b.at("ratio")[0], 0.9);
-  EXPECT_NEAR(u_mf, wen_yu, 0.15 * wen_yu);
+  EXPECT_NEAR(u_mf, wen_yu, 0.20 * wen_yu);
   EXPECT_NEAR(c.at("ratio")[0], 1.0, 0.10);  // fluidised: the liquid carries the bed
   std::printf("u_mf measured %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): error %.2e; at U = %.3g m/s "
               "pressure drop / weight %.3f\n",
