@@ -22,11 +22,13 @@ TEST(ParallelFastBody, CrossesWholeSubdomainsAndIsNeverLost) {
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   // The step limit scaled away: the point is a step much longer than the halo is wide.
-  ASSERT_EQ(PetscOptionsInsertString(nullptr, "-dem_dt_contact_fraction 1e6 -dem_dt_rayleigh_fraction 1e6"), 0);
+  ASSERT_EQ(PetscOptionsInsertString(nullptr, "-dem_dt_contact_fraction 1e6 -dem_dt_rayleigh_fraction 1e6 "
+                                              "-dem_dt_dashpot_contacts 1e-12"), 0);
   dem::DemSystem system;
   ASSERT_EQ(system.setup_from_options(comm), 0);
   ASSERT_EQ(PetscOptionsClearValue(nullptr, "-dem_dt_contact_fraction"), 0);
   ASSERT_EQ(PetscOptionsClearValue(nullptr, "-dem_dt_rayleigh_fraction"), 0);
+  ASSERT_EQ(PetscOptionsClearValue(nullptr, "-dem_dt_dashpot_contacts"), 0);
   system.set_gravity(Vec3::Zero());
   const Vec3 length(0.8, 0.2, 0.2);
   std::vector<PetscInt> slabs(size, 40 / size);
