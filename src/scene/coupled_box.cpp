@@ -213,6 +213,7 @@ PetscErrorCode CoupledBox::update_fluid_fraction() {
   PetscFunctionBeginUser;
   PetscCall(sphere_view(&view));
   PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
+  if (matrix_fluid_fraction_ != 1.0) PetscCall(VecScale(fluid_fraction_, matrix_fluid_fraction_));
   PetscReal eps_min;
   PetscCall(VecMin(fluid_fraction_, nullptr, &eps_min));
   phi_max_ = 1.0 - eps_min;

@@ -134,6 +134,9 @@ class CoupledBox : public FluidBox {
   parallel::DemExchange dem_exchange_;
   coupling::CellLayout layout_;
   coupling::MomentumExchange coupling_;
+  // The fluid fraction of a fixed porous matrix without drag, multiplying the particles' before
+  // the fluid gets it (1: none). For verification scenes (couette_startup); set in setup_case.
+  PetscReal matrix_fluid_fraction_ = 1.0;
   Vec fluid_fraction_ = nullptr;  // global, cell DMDA
   Vec source_ = nullptr;          // global, fluid_.vector_dm()
   Vec coefficient_ = nullptr;     // global, cell DMDA
