@@ -76,6 +76,9 @@ talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 
 # fluid kinetic energy (2e-3 in the fluid force) over steps 11-20, so the run continued on
 # another rank count is held to 3 times that scatter (SCATTER); the body count to the last body.
 talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER)
+# The same with clumps (cases/shapes/rounded.shape; their spheres' mean velocities by sphere key).
+talus_restart_cases(NAME fluidised_bed_clumps STEPS 10 NP 2
+                    ARGS ${_restart_bed} -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape)
 
 # Refusals: a checkpoint of another scene, of another grid, of a run without particles given to
 # a coupled scene; a scene that cannot checkpoint says so at start-up.

@@ -11,6 +11,10 @@
 // and their velocities v + omega x (x_i - x_b), what the drag law and the fluid see.
 // Why per sphere, not per body: each sphere sits in its own cells; its drag is computed at its
 // own fluid fraction and slip velocity and summed to the body by MomentumExchange::kick_bodies.
+// What this is not: a shape-corrected drag. Each sphere's drag is the drag law's at its own
+// diameter and the body gets the sum; where a clump's spheres overlap that exceeds the drag of
+// the volume-equivalent sphere (Stokes: sum_i d_i / d_eq, 5.25 for cases/shapes/rounded.shape,
+// whose nine spheres' volumes add up to 2.03 V_body). No published correction is applied.
 // Only owned bodies' spheres enter (the store keeps every sphere of an owned body as owned,
 // whichever subdomain it reaches into; ghost copies are for contacts only), so every fluid
 // force is computed, applied and returned to the fluid exactly once.
