@@ -183,14 +183,14 @@ PetscErrorCode ParticleKernel::solid_fraction(const CellLayout &layout,
                                               Vec solid_fraction,
                                               std::span<const PetscReal> volume_share) const {
   PetscFunctionBeginUser;
+  PetscCheck(volume_share.empty() || volume_share.size() == radii.size(), PETSC_COMM_SELF,
+             PETSC_ERR_ARG_SIZ, "solid_fraction: %zu volume shares for %zu spheres",
+             volume_share.size(), radii.size());
   static PetscLogEvent event = 0;
   if (!event) PetscCall(log::event("CplVoidFraction", &event));
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   std::vector<PetscReal> volume(radii.size());
   const PetscReal to_fraction = 4.0 / 3.0 * PETSC_PI / layout.cell_volume();
-  PetscCheck(volume_share.empty() || volume_share.size() == radii.size(), PETSC_COMM_SELF,
-             PETSC_ERR_ARG_SIZ, "solid_fraction: %zu volume shares for %zu spheres",
-             volume_share.size(), radii.size());
   for (std::size_t p = 0; p < radii.size(); ++p) {
     volume[p] = to_fraction * radii[p] * radii[p] * radii[p];
     if (!volume_share.empty()) volume[p] *= volume_share[p];
