@@ -224,10 +224,19 @@ PetscErrorCode CoupledBox::update_fluid_fraction() {
 
 PetscErrorCode CoupledBox::max_particle_speed(PetscReal *speed) const {
   const auto &b = dem_.particles().bodies();
+  const auto &x = dem_.particles().spheres().position;
   PetscFunctionBeginUser;
   PetscReal v2 = 0.0;
-  for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
-    v2 = std::max(v2, b.velocity[i].squaredNorm());
+  for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i) {
+    if (b.sphere_count[i] == 1) {
+      v2 = std::max(v2, b.velocity[i].squaredNorm());
+      continue;
+    }
+    // A clump's spheres also move with its rotation: what moves them through the cells.
+    for (PetscInt p = b.first_sphere[i]; p < b.first_sphere[i] + b.sphere_count[i]; ++p)
+      v2 = std::max(v2, (b.velocity[i] + b.angular_velocity[i].cross(x[p] - b.position[i]))
+                            .squaredNorm());
+  }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &v2, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
   *speed = std::sqrt(v2);
   PetscFunctionReturn(PETSC_SUCCESS);
