@@ -298,6 +298,10 @@ bool NeighborList::stale(const ParticleStore &store,
                          const std::vector<std::unique_ptr<Wall>> &walls) const {
   if (store.layout_version() != reference_layout_ || wall_reference_.size() != walls.size())
     return true;
+  // No spheres: no pair can form until a body arrives, which changes the layout. (Without
+  // spheres the skin, a fraction of the smallest radius, is 0, and the test below would call
+  // every list stale: a fluid-only coupled run then stopped on the parallel bound check.)
+  if (store.spheres().position.empty()) return false;
   PetscReal wall_move = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w)
     wall_move = std::max(wall_move, (walls[w]->origin() - wall_reference_[w]).norm());

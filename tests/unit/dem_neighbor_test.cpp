@@ -117,6 +117,22 @@ TEST(DemNeighbor, StaleAfterHalfSkinAndHistoryFollowsBodies) {
   EXPECT_EQ(nl.pair_history[0].tangential, Vec3(1, 2, 3));
 }
 
+// A store without spheres (a fluid-only coupled box) has skin 0; its list stays fresh until a
+// body is added.
+TEST(DemNeighbor, EmptyStoreIsFreshUntilABodyArrives) {
+  ParticleStore store;
+  std::vector<std::unique_ptr<Wall>> walls;
+  NeighborList nl;
+  ASSERT_EQ(nl.build(store, walls, 0.0), 0);
+  EXPECT_FALSE(nl.stale(store, walls));
+  NewBody nb;
+  nb.id = 1;
+  nb.diameter = 1.0;
+  nb.density = 1000;
+  ASSERT_EQ(store.add_body(nb), 0);
+  EXPECT_TRUE(nl.stale(store, walls));
+}
+
 TEST(DemNeighbor, CandidatesGrowLinearly) {
   // Same number density, 8x the spheres: candidates per sphere must not grow.
   std::vector<double> per_sphere;
