@@ -69,6 +69,29 @@ PetscErrorCode DemSystem::sort_bodies() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+std::vector<PetscReal> DemSystem::checkpoint_words() const {
+  std::vector<PetscReal> words{static_cast<PetscReal>(next_sort_build_ - neighbors_.builds()),
+                               static_cast<PetscReal>(walls_.size())};
+  for (const auto &w : walls_)
+    for (const Vec3 &v : {w->origin(), w->velocity()}) words.insert(words.end(), v.data(), v.data() + 3);
+  return words;
+}
+
+PetscErrorCode DemSystem::restore_checkpoint_words(std::span<const PetscReal> words) {
+  PetscFunctionBeginUser;
+  PetscCheck(words.size() == checkpoint_word_count() && words[1] == static_cast<PetscReal>(walls_.size()),
+             comm_, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint holds %g DEM walls, this run has %zu (-dem_walls and the scene's "
+             "walls); restart with the options of the checkpointed run.",
+             words.size() > 1 ? (double)words[1] : 0.0, walls_.size());
+  next_sort_build_ = neighbors_.builds() + static_cast<PetscInt>(words[0]);
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const PetscReal *w = words.data() + 2 + 6 * k;
+    walls_[k]->set_motion(Vec3(w[0], w[1], w[2]), Vec3(w[3], w[4], w[5]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode DemSystem::refresh_neighbors() {
   PetscFunctionBeginUser;
   if (!list_known_fresh_ && neighbors_.stale(particles_, walls_))

@@ -77,16 +77,42 @@ void BedProfiles::add_sample(const GrainView &grains) {
   ++samples_;
 }
 
-PetscErrorCode BedProfiles::result(Result *r) const {
-  const PetscInt n = bins();
-  PetscFunctionBeginUser;
+std::vector<PetscReal> BedProfiles::rank_sums() const {
   std::vector<PetscReal> sums;
-  sums.reserve(n * (2 + classes_));
+  sums.reserve(sum_words());
   sums.insert(sums.end(), volume_.begin(), volume_.end());
   sums.insert(sums.end(), momentum_.begin(), momentum_.end());
   sums.insert(sums.end(), class_volume_.begin(), class_volume_.end());
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums.data(), (PetscMPIInt)sums.size(), MPIU_REAL,
+  return sums;
+}
+
+PetscErrorCode BedProfiles::global_sums(std::vector<PetscReal> *sums) const {
+  PetscFunctionBeginUser;
+  *sums = rank_sums();
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums->data(), (PetscMPIInt)sums->size(), MPIU_REAL,
                              MPI_SUM, comm_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode BedProfiles::restore_sums(std::span<const PetscReal> sums, PetscInt samples) {
+  const std::size_t n = volume_.size();
+  PetscFunctionBeginUser;
+  PetscCheck(sums.size() == sum_words(), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint's bed profiles hold %zu sums, this run's %zu (other "
+             "-segregation_profile_bins?)",
+             sums.size(), sum_words());
+  std::copy(sums.begin(), sums.begin() + n, volume_.begin());
+  std::copy(sums.begin() + n, sums.begin() + 2 * n, momentum_.begin());
+  std::copy(sums.begin() + 2 * n, sums.end(), class_volume_.begin());
+  samples_ = samples;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode BedProfiles::result(Result *r) const {
+  const PetscInt n = bins();
+  std::vector<PetscReal> sums;
+  PetscFunctionBeginUser;
+  PetscCall(global_sums(&sums));
   r->samples = samples_;
   r->z.resize(n);
   r->phi.assign(n, kNaN);
@@ -225,6 +251,37 @@ PetscErrorCode TrackedGrains::select(MPI_Comm comm, dem::ParticleStore *store,
   last_x_.assign(ids_.size(), 0.0);
   offset_x_.assign(ids_.size(), 0.0);
   recorded_ = false;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+std::vector<PetscReal> TrackedGrains::checkpoint_words(PetscInt count) const {
+  std::vector<PetscReal> words(1 + 3 * count, 0.0);
+  words[0] = recorded_ ? 1.0 : 0.0;
+  for (std::size_t k = 0; k < ids_.size() && k < static_cast<std::size_t>(count); ++k) {
+    words[1 + k] = static_cast<PetscReal>(ids_[k]);  // ids below 2^53: exact
+    words[1 + count + k] = last_x_[k];
+    words[1 + 2 * count + k] = offset_x_[k];
+  }
+  return words;
+}
+
+PetscErrorCode TrackedGrains::restore(MPI_Comm comm, std::span<const PetscReal> words, PetscReal period_x) {
+  PetscFunctionBeginUser;
+  PetscCheck(words.size() % 3 == 1, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint's tracked grains are truncated (%zu words)", words.size());
+  const std::size_t count = words.size() / 3;
+  comm_ = comm;
+  period_x_ = period_x;
+  recorded_ = words[0] != 0;
+  ids_.resize(count);
+  last_x_.resize(count);
+  offset_x_.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    ids_[k] = static_cast<std::int64_t>(words[1 + k]);
+    last_x_[k] = words[1 + count + k];
+    offset_x_[k] = words[1 + 2 * count + k];
+  }
+  slots_.assign(count * 6, 0.0);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

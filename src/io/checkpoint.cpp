@@ -125,6 +125,12 @@ PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode checkpoint_time(PetscViewer v, PetscReal *t) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5ReadAttribute(v, "/", "t", PETSC_REAL, nullptr, t));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode install_stop_signals() {
   PetscFunctionBeginUser;
   std::signal(SIGTERM, on_stop_signal);

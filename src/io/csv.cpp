@@ -1,7 +1,11 @@
 // CSV output on rank 0 (see include/talus/io/csv.hpp).
 #include "talus/io/csv.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace talus::io {
@@ -30,6 +34,79 @@ PetscErrorCode CsvWriter::open(MPI_Comm comm, const std::string &path,
       std::fprintf(file_, "\n");
     }
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+
+// Rank 0: keeps the header and the rows of `path` up to `t_restart` in column `time_column`
+// (rows are written with 17 digits, so the comparison with the checkpoint's time is exact);
+// `error` names what is wrong, empty when all is well.
+void truncate_after(const std::string &path, const std::string &header,
+                    const std::string &time_column, PetscReal t_restart, std::string *error,
+                    std::size_t *dropped) {
+  std::ifstream in(path);
+  if (!in) return;  // nothing to continue: the file is started afresh
+  std::string first, line;
+  std::getline(in, first);
+  if (first.empty() && in.eof()) return;
+  if (first != header) {
+    *error = "has the columns [" + first + "], not [" + header + "]";
+    return;
+  }
+  std::vector<std::string> names;
+  std::stringstream split(header);
+  for (std::string name; std::getline(split, name, ',');) names.push_back(name);
+  const auto at = std::find(names.begin(), names.end(), time_column);
+  const std::size_t column = static_cast<std::size_t>(at - names.begin());
+  std::string kept = first + "\n";
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream cells(line);
+    std::string cell;
+    for (std::size_t c = 0; c <= column; ++c) std::getline(cells, cell, ',');
+    if (std::strtod(cell.c_str(), nullptr) > t_restart) {
+      ++*dropped;
+      continue;
+    }
+    kept += line + "\n";
+  }
+  in.close();
+  // Written to a temporary name and renamed: an interruption keeps the old file.
+  const std::string partial = path + ".partial";
+  std::ofstream out(partial, std::ios::trunc);
+  out << kept;
+  out.close();
+  if (!out || std::rename(partial.c_str(), path.c_str()) != 0)
+    *error = "could not be rewritten without its rows after the restart time";
+}
+
+}  // namespace
+
+PetscErrorCode CsvWriter::resume(MPI_Comm comm, const std::string &path,
+                                 const std::vector<std::string> &columns,
+                                 const std::string &time_column, PetscReal t_restart) {
+  PetscMPIInt rank;
+  std::string header, error;
+  std::size_t dropped = 0;
+  PetscFunctionBeginUser;
+  PetscCheck(std::find(columns.begin(), columns.end(), time_column) != columns.end(),
+             PETSC_COMM_SELF, PETSC_ERR_PLIB, "CSV %s has no time column '%s'", path.c_str(),
+             time_column.c_str());
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) truncate_after(path, header, time_column, t_restart, &error, &dropped);
+  int failed = !error.empty();
+  PetscCallMPI(MPI_Bcast(&failed, 1, MPI_INT, 0, comm));
+  PetscCheck(!failed, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "The restarted run continues %s, but that file %s; move it away or restart into "
+             "another -output_dir.",
+             path.c_str(), error.c_str());
+  if (dropped > 0)
+    PetscCall(PetscPrintf(comm, "%s: dropped %zu rows after the restart time %.17g s (written "
+                          "after the checkpoint by the interrupted run)\n",
+                          path.c_str(), dropped, (double)t_restart));
+  PetscCall(open(comm, path, columns, true));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -2,6 +2,7 @@
 #include "talus/io/xdmf.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -20,12 +21,34 @@ PetscErrorCode XdmfCollection::setup(MPI_Comm comm, const std::string &dir, cons
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+void XdmfCollection::read_earlier(PetscInt before) {
+  std::ifstream in(path_);
+  // The snapshot grids are the lines from "   <Grid Name=\"<name>_<i>\"" (three spaces: the
+  // top level of the collection, as add() writes them) to the next "   </Grid>".
+  const std::string start = "   <Grid Name=\"" + name_ + "_", end = "   </Grid>";
+  std::string line, text;
+  PetscInt index = -1;
+  while (std::getline(in, line)) {
+    if (index < 0 && line.rfind(start, 0) == 0) {
+      index = std::atoi(line.c_str() + start.size());
+      text.clear();
+    }
+    if (index < 0) continue;
+    text += line + "\n";
+    if (line == end) {
+      if (index < before && std::filesystem::exists(snapshot_path(index))) grids_[index] = text;
+      index = -1;
+    }
+  }
+}
+
 PetscErrorCode XdmfCollection::add(MPI_Comm comm, PetscInt index, const std::string &grid) {
   PetscMPIInt rank;
   int failed = 0;
   PetscFunctionBeginUser;
-  grids_[index] = grid;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0 && grids_.empty() && index > 0) read_earlier(index);
+  grids_[index] = grid;
   if (rank == 0) {
     const std::string temporary = path_ + ".tmp";
     {

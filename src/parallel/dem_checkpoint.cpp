@@ -25,7 +25,8 @@ std::string grading_signature(const dem::Insertion &insertion) {
 // Besides the bodies: per rank, the removal's share of the current transport interval (2 words
 // per size class), the number of the scene's words and those words, then the insertion's random
 // state (text, the same on every rank); global, the insertion counters, the removal counters,
-// then the scene's.
+// the DEM system's (builds left before the next re-ordering, the walls' positions and
+// velocities: DemSystem::checkpoint_words, taken after the rebuild), then the scene's.
 PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal> scene_counters,
                         std::span<const PetscReal> scene_rank_words) {
   ParticleExtras e;
@@ -42,6 +43,8 @@ PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal>
   e.counters = s.insertion.counters();
   PetscCall(s.removal.counters(&removal));
   e.counters.insert(e.counters.end(), removal.begin(), removal.end());
+  const std::vector<PetscReal> system = s.dem.checkpoint_words();
+  e.counters.insert(e.counters.end(), system.begin(), system.end());
   e.counters.insert(e.counters.end(), scene_counters.begin(), scene_counters.end());
   PetscCall(save_particles(hdf5, s.dem.particles(), &s.dem.contact_history(), e));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -74,13 +77,14 @@ PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, De
   }
   const std::size_t state_bytes = state_words * sizeof(PetscReal);
   const std::size_t insertion_words = s.insertion.counters().size(), removal_words = s.removal.counter_words();
-  const std::size_t words = insertion_words + removal_words + expected_scene_counters;
+  const std::size_t system_words = s.dem.checkpoint_word_count();
+  const std::size_t words = insertion_words + removal_words + system_words + expected_scene_counters;
   PetscCheck(saved.rank_state.size() >= state_bytes && saved.counters.size() == words, comm,
              PETSC_ERR_FILE_UNEXPECTED,
-             "The checkpoint holds %zu insertion, removal and scene counters, but this run with %zu "
-             "size classes needs %zu (a checkpoint of other options, or written before these "
-             "counters were saved); restart with the options of the checkpointed run.",
-             saved.counters.size(), s.insertion.sizes().size(), words);
+             "The checkpoint holds %zu insertion, removal, DEM and scene counters, but this run with "
+             "%zu size classes and %zu walls needs %zu (a checkpoint of other options, or written "
+             "before these counters were saved); restart with the options of the checkpointed run.",
+             saved.counters.size(), s.insertion.sizes().size(), s.dem.walls().size(), words);
   std::vector<PetscReal> state(state_words);
   std::memcpy(state.data(), saved.rank_state.data(), state_bytes);
   const std::span<const PetscReal> share = std::span<const PetscReal>(state).first(share_words);
@@ -97,6 +101,7 @@ PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, De
   const auto rest = counters.last(expected_scene_counters);
   scene_counters->assign(rest.begin(), rest.end());
   PetscCall(initial_rebuild(s.dem, s.exchange, -1));
+  PetscCall(s.dem.restore_checkpoint_words(counters.subspan(insertion_words + removal_words, system_words)));
   s.dem.forces_restored();
   PetscFunctionReturn(PETSC_SUCCESS);
 }

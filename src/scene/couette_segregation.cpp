@@ -41,15 +41,25 @@
 //   mean_height_coarse, count_fine, count_coarse), tracked_grains.csv (t, grain, id, x
 //   unwrapped, y, z, u_x, u_z), bed_profile.csv (z, phi, phi_fine, phi_coarse, u_x, after
 //   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse
-//   after CoupledBox's; CoupledBox's snapshots. Plots:
+//   after CoupledBox's; CoupledBox's snapshots. Checkpoints (-checkpoint_interval, SIGTERM,
+//   -restart): CoupledBox's state, the sample schedule, the deposition and bed numbers, the
+//   deposited profile, the running profile sums (each rank's, and their total for a restart
+//   on another rank count), the tracked grains and their unwrapping; a restart skips the
+//   deposition and continues segregation.csv and tracked_grains.csv after the checkpoint's
+//   time (rows the interrupted run wrote later are dropped: io::CsvWriter::resume). Test:
+//   tests/cases/restart.cmake (couette). Plots:
 //   tools/plot_segregation.py. Case: cases/couette-segregation/. Test:
 //   tests/cases/segregation.cmake with tests/verification/segregation_check.cpp.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "talus/core/options.hpp"
 #include "talus/diagnostics/bed_statistics.hpp"
+#include <petscviewerhdf5.h>
+
+#include "talus/io/checkpoint.hpp"
 #include "talus/io/csv.hpp"
 #include "talus/scene/coupled_box.hpp"
 #include "talus/scene/dem_step_limit.hpp"
@@ -67,9 +77,31 @@ constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
 
 class CouetteSegregation final : public CoupledBox {
  public:
-  // Its profiles, tracked grains and deposition results are not in the checkpoint yet: the
-  // driver refuses -checkpoint_interval and -restart with a message.
-  bool supports_checkpoint() const override { return false; }
+  bool supports_checkpoint() const override { return true; }
+  std::string checkpoint_signature() const override {
+    return CoupledBox::checkpoint_signature() + " couette grains=" + std::to_string(count_) +
+           " tracked=" + std::to_string(tracked_count_) + " bins=" + std::to_string(bins_);
+  }
+  // Besides CoupledBox's state: the counters of case_counters() (the profile sums over all
+  // ranks among them) and each rank's own profile sums (case_rank_words()).
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
+    PetscFunctionBeginUser;
+    PetscCall(profiles_.global_sums(&checkpoint_profile_sums_));
+    PetscCall(CoupledBox::save_checkpoint(hdf5));
+    // The deposition's wall time (for the summary) apart from the state a restart reproduces.
+    PetscCall(PetscViewerHDF5WriteAttribute(hdf5, "/dem", "deposition_seconds", PETSC_REAL, &deposit_seconds_));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  // Then the CSV files continue from the checkpoint's time.
+  PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
+    PetscReal t;
+    PetscFunctionBeginUser;
+    PetscCall(CoupledBox::load_checkpoint(hdf5));
+    PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "deposition_seconds", PETSC_REAL, nullptr, &deposit_seconds_));
+    PetscCall(io::checkpoint_time(hdf5, &t));
+    PetscCall(open_series(t));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscErrorCode progress(std::string *line) override {
     char text[96];
     PetscFunctionBeginUser;
@@ -85,14 +117,79 @@ class CouetteSegregation final : public CoupledBox {
     PetscFunctionBeginUser;
     PetscCall(read_options());
     PetscCall(check_size_classes());
+    const Vec3 lo = origin(), l = length();
+    PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
+    checkpoint_profile_sums_.assign(profiles_.sum_words(), 0.0);
+    // A restart takes the bed, its numbers and the samples from the checkpoint.
+    if (ctx_.restarting) PetscFunctionReturn(PETSC_SUCCESS);
     PetscCall(deposit());
     PetscCall(measure_bed());
-    PetscCall(segregation_.open(ctx_.comm, ctx_.output_dir + "/segregation.csv",
-                                {"t", "mean_height_fine", "mean_height_coarse", "count_fine",
-                                 "count_coarse"}));
-    PetscCall(tracks_.open(ctx_.comm, ctx_.output_dir + "/tracked_grains.csv",
-                           diag::TrackedGrains::columns()));
+    PetscCall(open_series(-1));
     PetscCall(sample(0.0));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // segregation.csv and tracked_grains.csv: new, or (t_restart >= 0) continued after it.
+  PetscErrorCode open_series(PetscReal t_restart) {
+    const std::vector<std::string> columns{"t", "mean_height_fine", "mean_height_coarse",
+                                           "count_fine", "count_coarse"};
+    const std::string heights = ctx_.output_dir + "/segregation.csv";
+    const std::string tracks = ctx_.output_dir + "/tracked_grains.csv";
+    PetscFunctionBeginUser;
+    if (t_restart < 0) {
+      PetscCall(segregation_.open(ctx_.comm, heights, columns));
+      PetscCall(tracks_.open(ctx_.comm, tracks, diag::TrackedGrains::columns()));
+    } else {
+      PetscCall(segregation_.resume(ctx_.comm, heights, columns, "t", t_restart));
+      PetscCall(tracks_.resume(ctx_.comm, tracks, diag::TrackedGrains::columns(), "t", t_restart));
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // The state between samples, the same on every rank (rank 0's unwrapping of the tracks):
+  // the sample schedule, the deposition and bed numbers of the summary, the last heights, the
+  // deposited profile, the profile sums over all ranks (taken by save_checkpoint) and the
+  // tracked grains. Sizes depend on the options only (the signature holds them).
+  std::vector<PetscReal> case_counters() const override {
+    std::vector<PetscReal> c{next_sample_,   deposit_t_,     (PetscReal)deposit_steps_,
+                             deposit_rms_,   surface_,
+                             bulk_phi_,      liquid_height_, reynolds_,
+                             shear_stress_,  shields_fine_,  shields_coarse_,
+                             last_heights_[0], last_heights_[1], (PetscReal)profiles_.samples()};
+    std::vector<PetscReal> deposited = deposited_.phi;
+    deposited.resize(bins_, 0.0);
+    c.insert(c.end(), deposited.begin(), deposited.end());
+    c.insert(c.end(), checkpoint_profile_sums_.begin(), checkpoint_profile_sums_.end());
+    const std::vector<PetscReal> tracked = tracked_.checkpoint_words(tracked_count_);
+    c.insert(c.end(), tracked.begin(), tracked.end());
+    return c;
+  }
+  PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override {
+    PetscReal *scalars[] = {&next_sample_,  &deposit_t_,    nullptr,        &deposit_rms_,
+                            &surface_,      &bulk_phi_,     &liquid_height_,
+                            &reynolds_,     &shear_stress_, &shields_fine_, &shields_coarse_,
+                            &last_heights_[0], &last_heights_[1]};
+    constexpr std::size_t n = std::size(scalars);
+    PetscFunctionBeginUser;
+    for (std::size_t k = 0; k < n; ++k)
+      if (scalars[k]) *scalars[k] = c[k];
+    deposit_steps_ = static_cast<PetscInt>(c[2]);
+    const PetscInt samples = static_cast<PetscInt>(c[n]);
+    const auto deposited = c.subspan(n + 1, bins_);
+    deposited_.phi.assign(deposited.begin(), deposited.end());
+    // The profile sums over all ranks go to rank 0 (restore_case_rank_words replaces them by
+    // each rank's own on the same rank count).
+    const std::size_t sums = profiles_.sum_words();
+    std::vector<PetscReal> mine(sums, 0.0);
+    if (rank() == 0) mine.assign(c.begin() + n + 1 + bins_, c.begin() + n + 1 + bins_ + sums);
+    PetscCall(profiles_.restore_sums(mine, samples));
+    PetscCall(tracked_.restore(ctx_.comm, c.subspan(n + 1 + bins_ + sums), length().x()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  std::vector<PetscReal> case_rank_words() const override { return profiles_.rank_sums(); }
+  PetscErrorCode restore_case_rank_words(std::span<const PetscReal> words, bool same_ranks) override {
+    PetscFunctionBeginUser;
+    if (same_ranks) PetscCall(profiles_.restore_sums(words, profiles_.samples()));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
@@ -311,7 +408,6 @@ class CouetteSegregation final : public CoupledBox {
   PetscErrorCode measure_bed() {
     PetscFunctionBeginUser;
     const Vec3 lo = origin(), l = length();
-    PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
     profiles_.add_sample(diag::owned_grains(dem_.particles()));
     PetscCall(profiles_.result(&deposited_));
     profiles_.reset();
@@ -405,6 +501,7 @@ class CouetteSegregation final : public CoupledBox {
   diag::BedProfiles::Result deposited_;
   diag::TrackedGrains tracked_;
   io::CsvWriter segregation_, tracks_;
+  std::vector<PetscReal> checkpoint_profile_sums_;  // over all ranks, at the last checkpoint
 
   PetscInt count_ = 10236, tracked_count_ = 5, bins_ = 60;
   PetscReal insert_height_ = 0.075, deposit_time_ = 1.0, settle_speed_ = 5e-3, deposit_friction_ = 0;
@@ -413,7 +510,7 @@ class CouetteSegregation final : public CoupledBox {
 
   PetscReal deposit_t_ = 0, deposit_rms_ = 0;
   PetscInt deposit_steps_ = 0;
-  double deposit_seconds_ = 0;
+  PetscReal deposit_seconds_ = 0;
   PetscReal surface_ = 0, bulk_phi_ = 0, liquid_height_ = 0, reynolds_ = 0, shear_stress_ = 0;
   PetscReal shields_fine_ = 0, shields_coarse_ = 0;
   std::vector<PetscReal> last_heights_;

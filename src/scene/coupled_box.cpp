@@ -390,22 +390,34 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
                                   static_cast<PetscReal>(steps_)};
   const std::vector<PetscReal> more = case_counters();
   counters.insert(counters.end(), more.begin(), more.end());
-  PetscCall(parallel::save_dem(hdf5, dem_state(), counters, coupling_.mean_velocity_words()));
+  // This rank's words: the coupling's (their number first), then the case's.
+  std::vector<PetscReal> words = coupling_.mean_velocity_words();
+  words.insert(words.begin(), static_cast<PetscReal>(words.size()));
+  const std::vector<PetscReal> case_words = case_rank_words();
+  words.insert(words.end(), case_words.begin(), case_words.end());
+  PetscCall(parallel::save_dem(hdf5, dem_state(), counters, words));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
   constexpr std::size_t own = 3;  // placed_, eps_bodies_, steps_
-  std::vector<PetscReal> counters, mean_velocities;
+  std::vector<PetscReal> counters, words;
   PetscFunctionBeginUser;
   PetscCall(FluidBox::load_checkpoint(hdf5));
   PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
-                               &counters, &mean_velocities));
-  coupling_.restore_mean_velocity_words(mean_velocities);
+                               &counters, &words));
+  // Empty on another rank count (see save_checkpoint for the layout).
+  const bool same_ranks = !words.empty();
+  const std::size_t coupling_words = same_ranks ? static_cast<std::size_t>(words[0]) : 0;
+  PetscCheck(!same_ranks || coupling_words + 1 <= words.size(), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint's coupling state of this rank is truncated: the file is corrupt.");
+  const std::span<const PetscReal> all(words);
+  coupling_.restore_mean_velocity_words(same_ranks ? all.subspan(1, coupling_words) : all);
   placed_ = static_cast<PetscInt>(counters[0]);
   eps_bodies_ = static_cast<PetscInt>(counters[1]);
   steps_ = static_cast<PetscInt>(counters[2]);
   PetscCall(restore_case_counters(std::span<const PetscReal>(counters).subspan(own)));
+  PetscCall(restore_case_rank_words(same_ranks ? all.subspan(1 + coupling_words) : all, same_ranks));
   // The fluid holds the last update's fluid fraction, eps^{n+1}: the coupling takes it back.
   PetscCall(VecCopy(fluid_.fluid_fraction(), fluid_fraction_));
   PetscCall(coupling_.restore_fluid_fraction(fluid_fraction_));

@@ -63,6 +63,7 @@ PetscErrorCode read_run_options(MPI_Comm comm, RunOptions *o) {
                         &o->restart_file));
   PetscOptionsEnd();
   o->ctx.comm = comm;
+  o->ctx.restarting = !o->restart_file.empty();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -149,7 +150,10 @@ PetscErrorCode run(MPI_Comm comm) {
   io::CsvWriter series;
   std::vector<std::string> columns{"step", "t", "dt"};
   for (const auto &c : scene->series_columns()) columns.push_back(c);
-  PetscCall(series.open(comm, o.ctx.output_dir + "/time_series.csv", columns, restarting));
+  if (restarting)
+    PetscCall(series.resume(comm, o.ctx.output_dir + "/time_series.csv", columns, "t", state.t));
+  else
+    PetscCall(series.open(comm, o.ctx.output_dir + "/time_series.csv", columns));
   PetscCall(PetscLogStagePop());
 
   PetscReal &t = state.t, &next_output = state.next_output;

@@ -5,7 +5,9 @@
 // spheres of radius r this is in.settle's region -L/2+r..L/2-r, r..0.49 with all_in), then
 // gravity. Sizes, shapes and further batches or a feed come from the insertion options
 // (include/talus/dem/insertion.hpp), materials and contact models from the DEM options
-// (include/talus/dem/system.hpp); the walls are of -pour_wall_material.
+// (include/talus/dem/system.hpp); the walls are of -pour_wall_material. Walls of -dem_walls
+// (dem/walls.hpp: a moving piston, a rotating cylinder) are added to the box's; the initial
+// bodies are not kept clear of them.
 //
 // Options: -pour_count N, -pour_width L (m), -pour_height H (m), -pour_material NAME,
 //          -pour_wall_material NAME, -pour_settle_time t (s): the timing is split there into
@@ -99,9 +101,7 @@ class PourScene final : public Scene {
     PetscCall(opt::boolean(PetscOptionsObject, "-pour_periodic_x",
                            "Periodic in x instead of the two x walls", periodic_x_, &periodic_x_));
     PetscOptionsEnd();
-    PetscCheck(dem_.walls().empty(), ctx.comm, PETSC_ERR_USER_INPUT,
-               "The pour scene builds its own box walls from -pour_width and -pour_height; "
-               "remove -dem_walls.");
+    // Walls of -dem_walls (a piston, a rotating drum) come first, then the box's.
     const int body_material = dem_.materials().index(material);
     const int wall = dem_.materials().index(wall_material);
     const PetscReal h = 0.5 * width_;

@@ -108,6 +108,22 @@ talus_parallel_check(NAME parallel_restart_outlet_other FILTER ParallelPourCheck
                      OUT ${out}/other.np1 REFERENCE ${out}/full
                      REQUIRES parallel_restart_outlet_full parallel_restart_outlet_other)
 
+# Restart with a moving wall (a piston rising from below the floor at 1 m/s through the bed:
+# its position goes through the checkpoint) and re-ordering at every third neighbour-list build
+# (-dem_sort_interval 3: the builds left before the next one go through it): bit-identical on
+# 2 ranks.
+set(_restart_piston ${_restart} -dem_sort_interval 3 -dem_walls piston -dem_wall_piston_type plane
+    -dem_wall_piston_point 0,0,-0.005 -dem_wall_piston_normal 0,0,1 -dem_wall_piston_velocity 0,0,1)
+set(out ${TALUS_TEST_OUTPUT}/parallel_restart_piston)
+talus_parallel_run(NAME parallel_restart_piston_full NP 2 OUT ${out}/full ARGS ${_restart_piston})
+talus_parallel_run(NAME parallel_restart_piston_half NP 2 OUT ${out}/split
+                   ARGS ${_restart_piston} -max_steps 400 -checkpoint_file ${out}/half.h5)
+talus_parallel_run(NAME parallel_restart_piston_continue NP 2 OUT ${out}/split
+                   REQUIRES parallel_restart_piston_half ARGS ${_restart_piston} -restart ${out}/half.h5)
+talus_parallel_check(NAME parallel_restart_piston FILTER ParallelPourCheck.RestartIsBitIdentical
+                     OUT ${out}/split REFERENCE ${out}/full
+                     REQUIRES parallel_restart_piston_full parallel_restart_piston_continue)
+
 # Refused checkpoints (exit status and message), from the 2-rank checkpoint at 20 ms: not an
 # HDF5 file, truncated to half its size, another box width (scene signature), other shape
 # templates (particle signature). The impact scene refuses more than one rank.

@@ -78,7 +78,7 @@ talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 
 talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER)
 
 # Refusals: a checkpoint of another scene, of another grid, of a run without particles given to
-# a coupled scene; a scene that cannot checkpoint says so at start-up.
+# a coupled scene.
 set(_bed_half ${TALUS_TEST_OUTPUT}/restart_fluidised_bed.np2/half.h5)
 set(_flow_half ${TALUS_TEST_OUTPUT}/restart_taylor_green.np2/half.h5)
 talus_add_failure_test(NAME restart_flow_from_coupled NP 2 ARGS ${_restart_flow} -restart ${_bed_half}
@@ -92,6 +92,38 @@ talus_add_failure_test(NAME restart_bed_other_spheres NP 2
 set_tests_properties(bad_input.restart_flow_from_coupled bad_input.restart_bed_other_spheres
                      PROPERTIES FIXTURES_REQUIRED restart_fluidised_bed_half.np2)
 set_tests_properties(bad_input.restart_flow_other_grid PROPERTIES FIXTURES_REQUIRED restart_taylor_green_half.np2)
-talus_add_failure_test(NAME restart_couette_refused
-                       ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/small.opts -checkpoint_interval 1
-                       MESSAGE "Scene 'couette_segregation' cannot write or read checkpoints yet")
+
+# The Couette segregation bed, tiny: 100 grains deposited for 0.15 s in 24 x 12 x 30 mm
+# (10 x 5 x 20 cells), sheared for 20 fluid steps of 8.75e-4 s, checkpoint at step 10, samples
+# every 2 ms (profiles from 4 ms), 3 tracked grains, snapshots every 5 steps (the XDMF
+# collections of the continued run must list the earlier snapshots too). About 10 s a run.
+set(_restart_couette -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+    -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 100
+    -segregation_insert_height 0.03 -segregation_deposit_time 0.15 -dem_dt_contact_fraction 0.2
+    -t_final 0.0175 -segregation_sample_interval 0.002 -segregation_average_start 0.004
+    -segregation_tracked 3 -output_interval 0.004375 -progress_interval 100000
+    -checkpoint_interval 0.00875)
+# On 1 rank the continued run differs from the 2-rank run from its first step by up to 1.3e-3
+# in the fluid force and 6e-4 in the particle kinetic energy (measured): a bed of touching
+# grains amplifies the rounding of other partitions within one fluid step of 98 DEM sub-steps,
+# and on another rank count the coupling's last-step mean sphere velocities start afresh
+# (dem_checkpoint.hpp); the fluid kinetic energy agrees to 3e-7. Hence 5e-3.
+talus_restart_cases(NAME couette ARGS ${_restart_couette} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 5e-3)
+talus_add_failure_test(NAME restart_couette_other_grains NP 2
+                       ARGS ${_restart_couette} -segregation_count 90
+                            -restart ${TALUS_TEST_OUTPUT}/restart_couette.np2/half.h5
+                       MESSAGE "belongs to another configuration of scene 'couette_segregation'")
+set_tests_properties(bad_input.restart_couette_other_grains PROPERTIES FIXTURES_REQUIRED restart_couette_half.np2)
+
+# SIGTERM to every rank (what a batch system sends before the time limit) during the tiny
+# Couette run on 2 ranks: a checkpoint is written at the next step and the run stops with a
+# message; the run restarted from it reaches t_final, and its time series, segregation.csv and
+# tracked_grains.csv hold every step or sample once, in order (tests/cases/signal_checkpoint.sh).
+string(REPLACE ";" " " _mpi_flags "${TALUS_MPI_FLAGS}")
+add_test(NAME case.restart_couette_sigterm
+         COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/signal_checkpoint.sh
+                 "${TALUS_MPIEXEC} ${_mpi_flags} -n 2 $<TARGET_FILE:talus>"
+                 ${TALUS_TEST_OUTPUT}/restart_couette_sigterm ${_restart_couette}
+                 -t_final 0.007 -checkpoint_interval 0)
+set_tests_properties(case.restart_couette_sigterm PROPERTIES ENVIRONMENT "${TALUS_TEST_ENV}"
+                     LABELS mpi TIMEOUT 300 PROCESSORS 2)

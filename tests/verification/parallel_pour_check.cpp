@@ -7,8 +7,8 @@
 //    floating-point sums differs), and the sphere-sphere and sphere-wall contact counts are
 //    identical: every contact, walls included, is computed on exactly one rank.
 //  - RestartIsBitIdentical: a run to T that wrote a checkpoint at T/2, against a run to T/2
-//    continued with -restart to T on the same rank count: the time series (17 digits), and
-//    transport.csv when there are outlets, are the same text and the final checkpoints hold the
+//    continued with -restart to T on the same rank count: the time series (17 digits), the
+//    XDMF collections, and transport.csv when there are outlets, are the same text and the final checkpoints hold the
 //    same particle bits (/dem datasets).
 //  - RestartOnOtherRanks: a run continued from the T/2 checkpoint on another rank count
 //    against the uninterrupted run: the same body count every step, momentum and kinetic
@@ -90,6 +90,9 @@ TEST(ParallelPourCheck, RestartIsBitIdentical) {
   const std::string run = talus::test::case_output_dir(), ref = reference_dir();
   EXPECT_EQ(talus::test::read_text_file(run + "/time_series.csv"),
             talus::test::read_text_file(ref + "/time_series.csv"));
+  // The continued run's XDMF collections list the snapshots before the checkpoint too.
+  for (const char *name : {"/spheres.xmf", "/bodies.xmf"})
+    EXPECT_EQ(talus::test::read_text_file(run + name), talus::test::read_text_file(ref + name)) << name;
   // With outlets, the transport rate rows too (the interrupted run wrote those up to the
   // checkpoint, the continued run appended the rest).
   if (std::filesystem::exists(ref + "/transport.csv")) {

@@ -3,7 +3,8 @@
 //  - RestartCheck.BitIdentical: a run to T that wrote a checkpoint at step N, against a run
 //    stopped at step N (-max_steps, which leaves a checkpoint) and continued with -restart on
 //    the same rank count: every CSV file of the uninterrupted run (time series with 17 digits,
-//    the scene's results) is the same text, and the final checkpoints hold the same bits in
+//    the scene's results) and every XDMF collection (the continued run's lists the snapshots
+//    written before the checkpoint too) is the same text, and the final checkpoints hold the same bits in
 //    every fluid field (/flow) and, with particles, every particle dataset (/dem).
 //  - RestartCheck.OtherRanks: the run continued on another rank count against the uninterrupted
 //    one, step by step over the continued steps: the same step count, times within 1e-9
@@ -56,13 +57,14 @@ void expect_same_dataset(const std::string &a, const std::string &b, const std::
 
 TEST(RestartCheck, BitIdentical) {
   const std::string run = talus::test::case_output_dir(), ref = reference_dir();
-  int csv_files = 0;
+  int csv_files = 0, xdmf_files = 0;
   for (const auto &entry : fs::directory_iterator(ref)) {
-    if (entry.path().extension() != ".csv") continue;
+    const auto extension = entry.path().extension();
+    if (extension != ".csv" && extension != ".xmf") continue;
     const std::string name = entry.path().filename().string();
     EXPECT_EQ(talus::test::read_text_file(run + "/" + name), talus::test::read_text_file(entry.path().string()))
         << name << " differs";
-    ++csv_files;
+    ++(extension == ".csv" ? csv_files : xdmf_files);
   }
   EXPECT_GE(csv_files, 1);
   const std::string a = run + "/checkpoint.h5", b = ref + "/checkpoint.h5";
@@ -70,7 +72,8 @@ TEST(RestartCheck, BitIdentical) {
   const bool particles = talus::test::hdf5_has_dataset(b, "/dem");
   if (particles)
     for (const char *name : dem_datasets) expect_same_dataset(a, b, std::string("/dem/") + name);
-  std::printf("%d CSV files and %zu fluid%s datasets identical\n", csv_files, std::size(flow_datasets),
+  std::printf("%d CSV files, %d XDMF collections and %zu fluid%s datasets identical\n", csv_files,
+              xdmf_files, std::size(flow_datasets),
               particles ? " and particle" : "");
 }
 

@@ -28,6 +28,7 @@
 
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,13 @@ class DemSystem {
   // The angular momentum is still kicked here. Unset: plain velocity Verlet.
   using Kick = std::function<PetscErrorCode(PetscReal h)>;
   void set_velocity_kick(Kick kick) { velocity_kick_ = std::move(kick); }
+  // Checkpoints: the neighbour-list builds left before the next re-ordering
+  // (-dem_sort_interval) and every wall's position and velocity (moving walls, lids), as
+  // words; restore refuses another number of walls. Both call right after a halo rebuild
+  // (dem_checkpoint.hpp), the same on every rank.
+  std::vector<PetscReal> checkpoint_words() const;
+  PetscErrorCode restore_checkpoint_words(std::span<const PetscReal> words);
+  std::size_t checkpoint_word_count() const { return 2 + 6 * walls_.size(); }
   // The contact history, for migration and checkpoints.
   parallel::BodyAttachment &contact_history() { return history_; }
 

@@ -47,6 +47,11 @@ class Wall {
   virtual Vec3 velocity_at(const Vec3 &point) const { return velocity_; }
   // Moves the wall by its prescribed velocity over dt.
   void advance(PetscReal dt) { origin_ += dt * velocity_; }
+  // A restarted run puts the wall back where the checkpoint found it.
+  void set_motion(const Vec3 &origin, const Vec3 &velocity) {
+    origin_ = origin;
+    velocity_ = velocity;
+  }
 
   const std::string &name() const { return name_; }
   int material() const { return material_; }

@@ -100,6 +100,14 @@ class BedProfiles {
   PetscReal area() const { return area_; }
   PetscInt samples() const { return samples_; }
 
+  // Checkpoints: this rank's sums (sum_words() words) and, collectively, their sums over all
+  // ranks; restore_sums puts sums back (a rank's own on the same rank count; on another, the
+  // global sums on rank 0 and zeros elsewhere) with the sample count.
+  std::size_t sum_words() const { return volume_.size() + momentum_.size() + class_volume_.size(); }
+  std::vector<PetscReal> rank_sums() const;
+  PetscErrorCode global_sums(std::vector<PetscReal> *sums) const;
+  PetscErrorCode restore_sums(std::span<const PetscReal> sums, PetscInt samples);
+
  private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   PetscReal z_lo_ = 0.0, dz_ = 1.0, area_ = 1.0;
@@ -140,6 +148,10 @@ class TrackedGrains {
                         std::vector<std::vector<PetscReal>> *rows);
   static const std::vector<std::string> &columns();
   const std::vector<std::int64_t> &ids() const { return ids_; }
+  // Checkpoints: the ids and rank 0's unwrapping state of `count` grains in 1 + 3 count words
+  // (zeros before select()); restore takes them back on every rank.
+  std::vector<PetscReal> checkpoint_words(PetscInt count) const;
+  PetscErrorCode restore(MPI_Comm comm, std::span<const PetscReal> words, PetscReal period_x);
 
  private:
   MPI_Comm comm_ = MPI_COMM_NULL;

@@ -36,6 +36,10 @@ PetscErrorCode read_checkpoint(MPI_Comm comm, const std::string &path,
                                const CheckpointHeader &expected, CheckpointHeader *header,
                                const std::function<PetscErrorCode(PetscViewer)> &body);
 
+// The simulated time of the checkpoint open in `hdf5` (for a scene's load_checkpoint, which
+// resumes its CSV files there: CsvWriter::resume).
+PetscErrorCode checkpoint_time(PetscViewer hdf5, PetscReal *t);
+
 // Installs the SIGTERM/SIGUSR1 handlers; `stop_requested` is true on every rank once any rank
 // received one (one MPI_Allreduce per call).
 PetscErrorCode install_stop_signals();

@@ -20,9 +20,17 @@ class CsvWriter {
   CsvWriter &operator=(const CsvWriter &) = delete;
   ~CsvWriter();
 
-  // With `append` (a restarted run) rows are added to an existing file without a new header.
+  // With `append` rows are added to an existing file without a new header.
   PetscErrorCode open(MPI_Comm comm, const std::string &path,
                       const std::vector<std::string> &columns, bool append = false);
+  // A restarted run continuing the file of the run it restarts at time `t_restart`: the rows
+  // whose column `time_column` is above t_restart (written by the interrupted run after its
+  // checkpoint) are dropped first, so the series continues without duplicates; rows are
+  // then appended. A missing file is started afresh (a restart into another -output_dir); a
+  // file with another header is refused with a message. Collective.
+  PetscErrorCode resume(MPI_Comm comm, const std::string &path,
+                        const std::vector<std::string> &columns, const std::string &time_column,
+                        PetscReal t_restart);
   PetscErrorCode row(std::span<const PetscReal> values);
   PetscErrorCode close();
 

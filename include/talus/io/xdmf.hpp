@@ -4,7 +4,9 @@
 // written so far as one <Grid> of a temporal collection, so ParaView opens the whole series from
 // one file without plugins. Rank 0 rewrites the .xmf after each snapshot, to a temporary name
 // first and then renamed, so a reader (or a run killed mid-write) never sees half a file.
-// Covered by tests/mpi/io_fields_test.cpp and tests/mpi/io_points_test.cpp.
+// Covered by tests/mpi/io_fields_test.cpp and tests/mpi/io_points_test.cpp; the continued
+// collection of a restart by tests/cases/restart.cmake (RestartCheck.BitIdentical compares the
+// .xmf files).
 #pragma once
 #include <petscsys.h>
 
@@ -23,6 +25,10 @@ class XdmfCollection {
   PetscErrorCode setup(MPI_Comm comm, const std::string &dir, const std::string &name);
   // Adds (or, for an index written again, replaces) one snapshot; `grid` is a complete
   // <Grid GridType="Uniform"> element, <Time> included. Rank 0 then rewrites the file.
+  // A collection whose first snapshot is not index 0 continues a restarted run: the grids of
+  // the earlier snapshots are taken back from the .xmf there (those below `index` whose HDF5
+  // file is present; later ones, written by the interrupted run after its checkpoint, are
+  // dropped), so the collection lists the whole run.
   PetscErrorCode add(MPI_Comm comm, PetscInt index, const std::string &grid);
   const std::string &path() const { return path_; }
   const std::string &name() const { return name_; }
@@ -34,6 +40,9 @@ class XdmfCollection {
   std::string dir_;
   std::string path_;
   std::string name_;
+  // Rank 0: the grids of snapshots 0..before-1 listed by an existing .xmf.
+  void read_earlier(PetscInt before);
+
   std::map<PetscInt, std::string> grids_;
 };
 

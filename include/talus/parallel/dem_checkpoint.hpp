@@ -1,7 +1,8 @@
 // The DEM side of a scene's checkpoint, shared by every scene with particles (pour, the coupled
 // scenes): the bodies with their contact history (particle_checkpoint.hpp), the insertion's
 // random state and counters, the removal's counters and its share of the current transport
-// interval, and the scene's own counters (appended after those, the same on every rank).
+// interval, the DEM system's sort counter and wall positions and velocities (moving walls,
+// lids: DemSystem::checkpoint_words), and the scene's own counters (appended after those, the same on every rank).
 //
 // save_dem first migrates and rebuilds the halo, so every body is on its owner in the order a
 // restarted run re-creates (load_dem rebuilds the same way after reading): the continued run is

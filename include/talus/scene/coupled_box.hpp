@@ -61,6 +61,8 @@
 //     std::vector<PetscReal> case_counters() const override;  // state kept between steps
 //     PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override;  // (sums
 //         // of averages...), the same on every rank, for checkpoints
+//     std::vector<PetscReal> case_rank_words() const override;  // this rank's partial sums
+//     PetscErrorCode restore_case_rank_words(std::span<const PetscReal> w, bool same_ranks) override;
 //   };
 // Every hook has a do-nothing default. Cases: settling (src/scene/settling.cpp), packed_bed,
 // fluidised_bed.
@@ -109,6 +111,13 @@ class CoupledBox : public FluidBox {
   }
   virtual std::vector<PetscReal> case_counters() const { return {}; }
   virtual PetscErrorCode restore_case_counters(std::span<const PetscReal>) { return PETSC_SUCCESS; }
+  // This rank's share of the case's state (partial sums), restored after the counters on the
+  // same rank count; on another, `same_ranks` is false, `words` empty, and the case continues
+  // from its counters alone.
+  virtual std::vector<PetscReal> case_rank_words() const { return {}; }
+  virtual PetscErrorCode restore_case_rank_words(std::span<const PetscReal> words, bool same_ranks) {
+    return PETSC_SUCCESS;
+  }
 
   // Helpers for cases.
   PetscMPIInt rank() const { return decomposition_.rank(); }

@@ -21,6 +21,9 @@ struct RunContext {
   std::string output_dir = "output";
   PetscReal t_final = 1.0;
   PetscReal dt_max = 1.0;
+  // -restart is given: set-up may skip work the checkpoint replaces (a deposition) and must
+  // not overwrite the outputs the restarted run continues (load_checkpoint reopens them).
+  bool restarting = false;
 };
 
 // The largest stable step from the current state and which limit sets it ("advective CFL",
