@@ -88,20 +88,29 @@ foreach(np 1 3)
                        REQUIRES parallel_restart_full.np2 parallel_restart_other.np${np})
 endforeach()
 
+# talus_pour_restart_2ranks(NAME n ARGS args...): on 2 ranks, a run to 40 ms against one stopped
+# at step 400 and continued with -restart (check.NAME, bit-identical); the checkpoint and
+# outputs in test-output/NAME/{full,split}.
+function(talus_pour_restart_2ranks)
+  cmake_parse_arguments(T "" "NAME" "ARGS" ${ARGN})
+  set(out ${TALUS_TEST_OUTPUT}/${T_NAME})
+  talus_parallel_run(NAME ${T_NAME}_full NP 2 OUT ${out}/full ARGS ${T_ARGS})
+  talus_parallel_run(NAME ${T_NAME}_half NP 2 OUT ${out}/split
+                     ARGS ${T_ARGS} -max_steps 400 -checkpoint_file ${out}/half.h5)
+  talus_parallel_run(NAME ${T_NAME}_continue NP 2 OUT ${out}/split
+                     REQUIRES ${T_NAME}_half ARGS ${T_ARGS} -restart ${out}/half.h5)
+  talus_parallel_check(NAME ${T_NAME} FILTER ParallelPourCheck.RestartIsBitIdentical
+                       OUT ${out}/split REFERENCE ${out}/full
+                       REQUIRES ${T_NAME}_full ${T_NAME}_continue)
+endfunction()
+
 # Restart with an outlet (the x > 0 half of the box below 60 mm): the removal counters and the
 # transport interval go through the checkpoint, so the continued run on 2 ranks is
 # bit-identical (time series, transport.csv, particles) and continues on 1 rank.
 set(_restart_outlet ${_pour_small} -checkpoint_interval 0.02 -dem_outlet_boxes 0,-0.03,0,0.03,0.03,0.06
     -dem_transport_interval 0.005)
+talus_pour_restart_2ranks(NAME parallel_restart_outlet ARGS ${_restart_outlet})
 set(out ${TALUS_TEST_OUTPUT}/parallel_restart_outlet)
-talus_parallel_run(NAME parallel_restart_outlet_full NP 2 OUT ${out}/full ARGS ${_restart_outlet})
-talus_parallel_run(NAME parallel_restart_outlet_half NP 2 OUT ${out}/split
-                   ARGS ${_restart_outlet} -max_steps 400 -checkpoint_file ${out}/half.h5)
-talus_parallel_run(NAME parallel_restart_outlet_continue NP 2 OUT ${out}/split
-                   REQUIRES parallel_restart_outlet_half ARGS ${_restart_outlet} -restart ${out}/half.h5)
-talus_parallel_check(NAME parallel_restart_outlet FILTER ParallelPourCheck.RestartIsBitIdentical
-                     OUT ${out}/split REFERENCE ${out}/full
-                     REQUIRES parallel_restart_outlet_full parallel_restart_outlet_continue)
 talus_parallel_run(NAME parallel_restart_outlet_other NP 1 OUT ${out}/other.np1
                    REQUIRES parallel_restart_outlet_half ARGS ${_restart_outlet} -restart ${out}/half.h5)
 talus_parallel_check(NAME parallel_restart_outlet_other FILTER ParallelPourCheck.RestartOnOtherRanks
@@ -112,17 +121,10 @@ talus_parallel_check(NAME parallel_restart_outlet_other FILTER ParallelPourCheck
 # its position goes through the checkpoint) and re-ordering at every third neighbour-list build
 # (-dem_sort_interval 3: the builds left before the next one go through it): bit-identical on
 # 2 ranks.
-set(_restart_piston ${_restart} -dem_sort_interval 3 -dem_walls piston -dem_wall_piston_type plane
-    -dem_wall_piston_point 0,0,-0.005 -dem_wall_piston_normal 0,0,1 -dem_wall_piston_velocity 0,0,1)
-set(out ${TALUS_TEST_OUTPUT}/parallel_restart_piston)
-talus_parallel_run(NAME parallel_restart_piston_full NP 2 OUT ${out}/full ARGS ${_restart_piston})
-talus_parallel_run(NAME parallel_restart_piston_half NP 2 OUT ${out}/split
-                   ARGS ${_restart_piston} -max_steps 400 -checkpoint_file ${out}/half.h5)
-talus_parallel_run(NAME parallel_restart_piston_continue NP 2 OUT ${out}/split
-                   REQUIRES parallel_restart_piston_half ARGS ${_restart_piston} -restart ${out}/half.h5)
-talus_parallel_check(NAME parallel_restart_piston FILTER ParallelPourCheck.RestartIsBitIdentical
-                     OUT ${out}/split REFERENCE ${out}/full
-                     REQUIRES parallel_restart_piston_full parallel_restart_piston_continue)
+talus_pour_restart_2ranks(NAME parallel_restart_piston
+                          ARGS ${_restart} -dem_sort_interval 3 -dem_walls piston
+                               -dem_wall_piston_type plane -dem_wall_piston_point 0,0,-0.005
+                               -dem_wall_piston_normal 0,0,1 -dem_wall_piston_velocity 0,0,1)
 
 # Refused checkpoints (exit status and message), from the 2-rank checkpoint at 20 ms: not an
 # HDF5 file, truncated to half its size, another box width (scene signature), other shape
