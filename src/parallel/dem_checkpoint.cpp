@@ -50,6 +50,19 @@ PetscErrorCode save_dem(PetscViewer hdf5, DemState s, std::span<const PetscReal>
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode discard_bodies(dem::DemSystem &dem) {
+  auto &particles = dem.particles();
+  PetscFunctionBeginUser;
+  particles.clear_ghosts();
+  std::vector<PetscInt> all(particles.owned_bodies());
+  std::iota(all.begin(), all.end(), PetscInt(0));
+  const std::vector<std::int64_t> ids(particles.bodies().id.begin(),
+                                      particles.bodies().id.begin() + particles.owned_bodies());
+  PetscCall(dem.contact_history().erase(ids));
+  PetscCall(particles.remove_bodies(all));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, DemState s,
                         std::size_t expected_scene_counters, std::vector<PetscReal> *scene_counters,
                         std::vector<PetscReal> *scene_rank_words) {
@@ -57,13 +70,7 @@ PetscErrorCode load_dem(PetscViewer hdf5, const Decomposition &decomposition, De
   MPI_Comm comm = decomposition.comm();
   PetscFunctionBeginUser;
   // Set-up made the initial bodies: the checkpoint replaces them.
-  particles.clear_ghosts();
-  std::vector<PetscInt> all(particles.owned_bodies());
-  std::iota(all.begin(), all.end(), PetscInt(0));
-  const std::vector<std::int64_t> ids(particles.bodies().id.begin(),
-                                      particles.bodies().id.begin() + particles.owned_bodies());
-  PetscCall(s.dem.contact_history().erase(ids));
-  PetscCall(particles.remove_bodies(all));
+  PetscCall(discard_bodies(s.dem));
   ParticleExtras saved;
   bool same_layout = false;
   PetscCall(load_particles(hdf5, decomposition, particles, &s.dem.contact_history(), &saved, &same_layout));

@@ -29,16 +29,24 @@
 // the projectile along the line of centres; SI units. Rebound values are those when the
 // contact ends; the run's -t_final must cover the contact.
 // One rank only (a few spheres that never meet another case; more ranks are refused).
+// Checkpoints: the spheres with their contact history, each case's track and the DEM system's
+// words (restart test: tests/cases/restart.cmake, impact).
 // Cases: cases/verification/impact/*.opts (Chung & Ooi Test 4, Test 5, the wall and
 // sphere-sphere tests at varying spin, the sphere-sphere oblique test), run with both contact
 // laws by tests/cases/dem.cmake. Checks: tests/verification/impact_check.cpp.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <span>
 
 #include "talus/core/options.hpp"
 #include "talus/dem/output.hpp"
 #include "talus/dem/system.hpp"
 #include "talus/io/csv.hpp"
+#include "talus/parallel/dem_checkpoint.hpp"
+#include "talus/parallel/particle_checkpoint.hpp"
 #include "talus/scene/dem_step_limit.hpp"
 #include "talus/scene/scene.hpp"
 
@@ -199,8 +207,57 @@ class ImpactScene final : public Scene {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
+  bool supports_checkpoint() const override { return true; }
+  std::string checkpoint_signature() const override {
+    char text[96];
+    std::snprintf(text, sizeof text, "impact target=%s cases=%zu radius=%.17g",
+                  sphere_target_ ? "sphere" : "wall", tracks_.size(), (double)radius_);
+    return text;
+  }
+  // The spheres with their contact history (particle_checkpoint.hpp), then as counters each
+  // case's track (incidence, maxima, last overlap, rebound values once done) and the DEM
+  // system's words (sort counter, the wall).
+  PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
+    parallel::ParticleExtras extras;
+    PetscFunctionBeginUser;
+    for (const Track &tr : tracks_) {
+      const std::array<PetscReal, kTrackWords> w = tr.words();
+      extras.counters.insert(extras.counters.end(), w.begin(), w.end());
+    }
+    const std::vector<PetscReal> system = dem_.checkpoint_words();
+    extras.counters.insert(extras.counters.end(), system.begin(), system.end());
+    PetscCall(parallel::save_particles(hdf5, dem_.particles(), &dem_.contact_history(), extras));
+    dem_.particles().mark_layout_changed();  // the neighbour list rebuilds, as after a restart
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
+    parallel::ParticleExtras extras;
+    const parallel::Decomposition one_rank;  // the scene runs on one rank: nothing migrates
+    PetscFunctionBeginUser;
+    PetscCall(parallel::discard_bodies(dem_));
+    PetscCall(parallel::load_particles(hdf5, one_rank, dem_.particles(), &dem_.contact_history(), &extras));
+    const std::size_t track_words = kTrackWords * tracks_.size();
+    PetscCheck(extras.counters.size() == track_words + dem_.checkpoint_word_count(), ctx_.comm,
+               PETSC_ERR_FILE_UNEXPECTED,
+               "The impact checkpoint holds %zu counters, this run needs %zu; restart with the "
+               "options of the checkpointed run.",
+               extras.counters.size(), track_words + dem_.checkpoint_word_count());
+    for (std::size_t k = 0; k < tracks_.size(); ++k)
+      tracks_[k].restore(std::span<const PetscReal>(extras.counters).subspan(kTrackWords * k, kTrackWords));
+    PetscCall(dem_.restore_checkpoint_words(std::span<const PetscReal>(extras.counters).subspan(track_words)));
+    dem_.forces_restored();
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
   PetscErrorCode finish(PetscReal t) override {
     PetscFunctionBeginUser;
+    // A run cut short by -max_steps (to continue with -restart) has no rebound values yet.
+    if (t < ctx_.t_final * (1 - 1e-12)) {
+      PetscCall(PetscPrintf(ctx_.comm, "impact.csv not written: the run stopped at t = %g s, before "
+                            "-t_final %g s (-max_steps); a restart from its checkpoint continues.\n",
+                            (double)t, (double)ctx_.t_final));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     for (const Track &tr : tracks_)
       PetscCheck(tr.done, ctx_.comm, PETSC_ERR_USER_INPUT,
                  "The sphere at incidence %.2f deg (spin %g rad/s) is still touching its target "
@@ -224,10 +281,22 @@ class ImpactScene final : public Scene {
   }
 
  private:
+  static constexpr std::size_t kTrackWords = 12;
   struct Track {
     PetscReal angle = 0, omega_in = 0, vn_in = 0, vt_in = 0, vn_out = 0, vt_out = 0, omega_out = 0;
     PetscReal contact_time = 0, max_overlap = 0, max_force = 0, last_overlap = 0;
     bool done = false;
+    std::array<PetscReal, kTrackWords> words() const {
+      return {angle,        omega_in,    vn_in,     vt_in,        vn_out,       vt_out,
+              omega_out,    contact_time, max_overlap, max_force, last_overlap, done ? 1.0 : 0.0};
+    }
+    void restore(std::span<const PetscReal> w) {
+      PetscReal *fields[] = {&angle,        &omega_in,    &vn_in,     &vt_in,        &vn_out,
+                             &vt_out,       &omega_out,   &contact_time, &max_overlap, &max_force,
+                             &last_overlap};
+      for (std::size_t k = 0; k < std::size(fields); ++k) *fields[k] = w[k];
+      done = w[kTrackWords - 1] != 0;
+    }
   };
   RunContext ctx_;
   dem::DemSystem dem_;

@@ -80,6 +80,17 @@ talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHE
 talus_restart_cases(NAME fluidised_bed_clumps STEPS 10 NP 2
                     ARGS ${_restart_bed} -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape)
 
+# DEM alone: the Chung & Ooi impacts on the wall and on a resting sphere (cases/verification/
+# impact), checkpoint at step 2000 (4 us, within the contacts: the tangential springs, the
+# maxima and the last overlaps go through it), to 15000 steps; impact.csv and the time series
+# bit-identical. About 3 s a run.
+foreach(target wall sphere)
+  talus_restart_cases(NAME impact_${target} STEPS 2000 NP 1
+                      ARGS -options_file ${TALUS_DIR}/cases/verification/impact/impact.opts
+                           -impact_target ${target} -impact_angle 0,30,60 -checkpoint_interval 4e-6
+                           -output_interval 1e-5)
+endforeach()
+
 # Refusals: a checkpoint of another scene, of another grid, of a run without particles given to
 # a coupled scene.
 set(_bed_half ${TALUS_TEST_OUTPUT}/restart_fluidised_bed.np2/half.h5)

@@ -68,12 +68,14 @@ TEST(RestartCheck, BitIdentical) {
   }
   EXPECT_GE(csv_files, 1);
   const std::string a = run + "/checkpoint.h5", b = ref + "/checkpoint.h5";
-  for (const char *name : flow_datasets) expect_same_dataset(a, b, std::string("/flow/") + name);
+  const bool fluid = talus::test::hdf5_has_dataset(b, "/flow");
+  if (fluid)
+    for (const char *name : flow_datasets) expect_same_dataset(a, b, std::string("/flow/") + name);
   const bool particles = talus::test::hdf5_has_dataset(b, "/dem");
   if (particles)
     for (const char *name : dem_datasets) expect_same_dataset(a, b, std::string("/dem/") + name);
   std::printf("%d CSV files, %d XDMF collections and %zu fluid%s datasets identical\n", csv_files,
-              xdmf_files, std::size(flow_datasets),
+              xdmf_files, fluid ? std::size(flow_datasets) : 0,
               particles ? " and particle" : "");
 }
 

@@ -180,6 +180,9 @@ class ParticleStore {
   // Changes whenever bodies or spheres are added, removed or exchanged, so that index-based
   // caches (the neighbour list) know they must be rebuilt.
   std::uint64_t layout_version() const { return layout_version_; }
+  // For a checkpoint without a halo rebuild (one-rank scenes): the caches rebuild at the next
+  // step, as they do in the run restarted from it, so both stay bit-identical.
+  void mark_layout_changed() { ++layout_version_; }
 
  private:
   void rebuild_owned_spheres();  // after removal: regenerates owned spheres from bodies

@@ -38,6 +38,10 @@ struct DemState {
 // the size classes), for the scenes' checkpoint_signature(): another grading is refused.
 std::string grading_signature(const dem::Insertion &insertion);
 
+// Removes every body set-up made, with its contact history (this rank), before a restart
+// reads the checkpoint's.
+PetscErrorCode discard_bodies(dem::DemSystem &dem);
+
 // Collective: writes group /dem; `scene_counters` (the same on every rank) are stored after
 // the insertion and removal counters, `scene_rank_words` (this rank's) with the rank states.
 PetscErrorCode save_dem(PetscViewer hdf5, DemState state, std::span<const PetscReal> scene_counters,
