@@ -52,7 +52,7 @@ PetscErrorCode MomentumExchange::set_from_options(MPI_Comm comm) {
   PetscCall(forces_.set_from_options(comm));
   PetscCall(kernel_.set_from_options(comm));
   PetscCall(smoother_.set_from_options(comm));
-  std::string name, displacement;
+  std::string name, displacement, fluid_drag;
   PetscOptionsBegin(comm, "", "Fluid fields at the particles", "");
   PetscCall(opt::choice(PetscOptionsObject, "-coupling_interpolation",
                         "How fluid velocity and pressure gradient are read at a particle",
@@ -62,7 +62,16 @@ PetscErrorCode MomentumExchange::set_from_options(MPI_Comm comm) {
                         "(stable) or explicit (the last fluid step's velocity and pressure; "
                         "unstable in beds denser than a solid fraction of about 0.4)",
                         {"implicit", "explicit"}, "implicit", &displacement));
+  PetscCall(opt::choice(PetscOptionsObject, "-coupling_fluid_drag",
+                        "How the fluid takes the drag: reaction (the particles' exact reaction, "
+                        "smoothed, plus K (u^n - u^{n+1}) with K smoothed), reaction_local (the "
+                        "same with K unsmoothed) or implicit (K (u_p - u^{n+1}) of unsmoothed "
+                        "kernel fields: no time-step lag)",
+                        {"reaction", "implicit", "reaction_local"}, "reaction", &fluid_drag));
   PetscOptionsEnd();
+  fluid_drag_ = fluid_drag == "implicit" ? FluidDrag::implicit
+                : fluid_drag == "reaction_local" ? FluidDrag::reaction_local
+                                                 : FluidDrag::reaction;
   interpolation_ = name == "kernel" ? Interpolation::kernel : Interpolation::trilinear;
   implicit_displacement_ = displacement == "implicit";
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -312,18 +321,33 @@ PetscErrorCode MomentumExchange::deposit_impulses(const SphereView &spheres) {
 }
 
 PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, PetscReal dt_fluid,
-                                                 Vec source, Vec coefficient) {
+                                                 Vec source, Vec coefficient,
+                                                 Vec velocity_local) {
   PetscFunctionBeginUser;
+  const bool implicit = fluid_drag_ == FluidDrag::implicit;
+  PetscCheck(!implicit || velocity_local, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL,
+             "MomentumExchange::exchange_fields: -coupling_fluid_drag implicit needs the fluid's "
+             "cell velocity u^n (ghosted local vector of vector_dm())");
   PetscCall(PetscLogEventBegin(exchange_event_, 0, 0, 0, 0));
   PetscCall(deposit_impulses(spheres));
   const std::size_t n = spheres.size();
   resize(n);
   const PetscReal per_volume = 1.0 / layout_.cell_volume();
+  if (implicit) {
+    // The lumping term, + sum_p w_pc beta_p (W u^n)_p / V (its cell sum is sum_c K_c u^n_c,
+    // subtracted below): at the spheres' present places, the same as K's.
+    PetscCall(kernel_.gather(layout_, spheres.position, spheres.radius, velocity_local, 3,
+                             scratch_));
+    for (std::size_t p = 0; p < n; ++p)
+      for (int c = 0; c < 3; ++c) scratch_[3 * p + c] *= beta_[p] * per_volume * dt_fluid;
+    PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, scratch_, 3,
+                              reaction_local_));
+  }
   PetscCall(VecZeroEntries(source));
   PetscCall(DMLocalToGlobal(vector_dm_, reaction_local_, ADD_VALUES, source));
   PetscCall(VecZeroEntries(reaction_local_));
   PetscCall(VecScale(source, 1.0 / dt_fluid));
-  PetscCall(smoother_.smooth_components(source, 3));
+  if (!implicit) PetscCall(smoother_.smooth_components(source, 3));
   last_step_impulse_ = step_impulse_;
   last_step_fluid_impulse_ = step_fluid_impulse_;
   // The step's mean velocity of every sphere, in their present order, for the next v_ref.
@@ -347,8 +371,35 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
   PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, k_p_, 1, scalar_local_));
   PetscCall(VecZeroEntries(coefficient));
   PetscCall(DMLocalToGlobal(layout_.dm, scalar_local_, ADD_VALUES, coefficient));
-  PetscCall(smoother_.smooth(coefficient));
+  if (implicit)
+    PetscCall(subtract_lumped_drag(coefficient, velocity_local, source));
+  else if (fluid_drag_ == FluidDrag::reaction)
+    PetscCall(smoother_.smooth(coefficient));
   PetscCall(PetscLogEventEnd(exchange_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MomentumExchange::subtract_lumped_drag(Vec coefficient, Vec velocity_local,
+                                                      Vec source) const {
+  PetscInt xs, ys, zs, xm, ym, zm;
+  const PetscScalar ***k;
+  const PetscScalar ****u;
+  PetscScalar ****s;
+  PetscFunctionBeginUser;
+  // S_c -= K_c u^n_c: with the fluid's S + K (u^n - u^{n+1}) the drag becomes
+  // sum_p w_pc beta_p (v_mean,p + (W u^n)_p - u_f,p) / V - K_c u^{n+1}_c (exchange.hpp).
+  PetscCall(DMDAGetCorners(layout_.dm, &xs, &ys, &zs, &xm, &ym, &zm));
+  PetscCall(DMDAVecGetArrayRead(layout_.dm, coefficient, &k));
+  PetscCall(DMDAVecGetArrayDOFRead(vector_dm_, velocity_local, &u));
+  PetscCall(DMDAVecGetArrayDOF(vector_dm_, source, &s));
+  for (PetscInt kz = zs; kz < zs + zm; ++kz)
+    for (PetscInt j = ys; j < ys + ym; ++j)
+      for (PetscInt i = xs; i < xs + xm; ++i)
+        for (int c = 0; c < 3; ++c)
+          s[kz][j][i][c] -= PetscRealPart(k[kz][j][i]) * PetscRealPart(u[kz][j][i][c]);
+  PetscCall(DMDAVecRestoreArrayDOF(vector_dm_, source, &s));
+  PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, velocity_local, &u));
+  PetscCall(DMDAVecRestoreArrayRead(layout_.dm, coefficient, &k));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -40,8 +40,9 @@
 // Outputs (in -output_dir): segregation_summary.json, segregation.csv (t, mean_height_fine,
 //   mean_height_coarse, count_fine, count_coarse), tracked_grains.csv (t, grain, id, x
 //   unwrapped, y, z, u_x, u_z), bed_profile.csv (z, phi, phi_fine, phi_coarse, u_x, after
-//   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse
-//   after CoupledBox's; CoupledBox's snapshots. Plots:
+//   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse and
+//   the liquid's stream-wise balance lid_force_x, wall_force_x, exchange_force_x,
+//   liquid_momentum_x (stream_wise_balance) after CoupledBox's; CoupledBox's snapshots. Plots:
 //   tools/plot_segregation.py. Case: cases/couette-segregation/. Test:
 //   tests/cases/segregation.cmake with tests/verification/segregation_check.cpp.
 #include <algorithm>
@@ -50,6 +51,7 @@
 
 #include "talus/core/options.hpp"
 #include "talus/diagnostics/bed_statistics.hpp"
+#include "talus/flow/stencil.hpp"
 #include "talus/io/csv.hpp"
 #include "talus/scene/coupled_box.hpp"
 #include "talus/scene/dem_step_limit.hpp"
@@ -103,11 +105,16 @@ class CouetteSegregation final : public CoupledBox {
   }
 
   std::vector<std::string> case_columns() const override {
-    return {"mean_height_fine", "mean_height_coarse"};
+    return {"mean_height_fine", "mean_height_coarse", "lid_force_x", "wall_force_x",
+            "exchange_force_x", "liquid_momentum_x"};
   }
   PetscErrorCode case_values(std::vector<PetscReal> *values) override {
-    *values = {last_heights_[fine_], last_heights_[coarse_]};
-    return PETSC_SUCCESS;
+    PetscReal balance[4];
+    PetscFunctionBeginUser;
+    PetscCall(stream_wise_balance(balance));
+    *values = {last_heights_[fine_], last_heights_[coarse_], balance[0], balance[1], balance[2],
+               balance[3]};
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
 
   PetscErrorCode finish_case(PetscReal t) override {
@@ -291,6 +298,60 @@ class CouetteSegregation final : public CoupledBox {
                "-segregation_count or raise the box (-domain_length)",
                (double)top, (double)lid_height);
     dem_.walls().push_back(std::move(lid));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // The stream-wise momentum balance of the liquid (collective). Per x-face the fluid solves
+  // rho du/dt = -dp/dx + div(tau) + F_pf / eps (include/talus/flow/fluid.hpp); summed over the
+  // faces of the box, periodic in x, the pressure telescopes away and div(tau) (uniform mu)
+  // leaves the viscous forces of the walls on the liquid:
+  //   d/dt sum rho u V = F_lid + F_walls + sum_c S_c V / eps_c,
+  // with the wall shear of the solver's quadratic ghost, mu (8 u_wall - 9 q_0 + q_1) / (3 h) per
+  // face area (q_0, q_1 the first two values from the wall, include/talus/grid/grid.hpp) and
+  // F_pf ~ S (the exchange source; its K (u^n - u^{n+1}) part averages out in a steady state).
+  // Out: lid force, floor + side-wall force, exchange force, sum rho u_x V (N, N, N, kg m/s).
+  PetscErrorCode stream_wise_balance(PetscReal out[4]) const {
+    DM dm = grid_.face_dm(0);
+    Vec local;
+    flow::View u;
+    flow::Box owned;
+    const PetscScalar ****source;
+    const PetscScalar ***eps;
+    PetscFunctionBeginUser;
+    const auto &h = grid_.spacing();
+    const auto &n = grid_.cells();
+    const PetscReal mu = fluid_viscosity(), rho = fluid_density(), volume = grid_.cell_volume();
+    PetscReal sums[4] = {0, 0, 0, 0};
+    PetscCall(DMGetLocalVector(dm, &local));
+    PetscCall(DMGlobalToLocal(dm, fluid_.velocity()[0], INSERT_VALUES, local));
+    PetscCall(DMDAVecGetArrayRead(dm, local, &u.a));
+    PetscCall(flow::owned_box(dm, &owned));
+    flow::for_each(owned, [&](const flow::Index &p) {
+      sums[3] += rho * PetscRealPart(u(p)) * volume;
+      for (int side = 2; side < grid::n_sides; ++side) {  // ymin, ymax, zmin, zmax
+        const int axis = side / 2;
+        const bool high = side % 2 == 1;
+        if (p[axis] != (high ? n[axis] - 1 : 0)) continue;
+        const flow::Index second = flow::shifted(p, axis, high ? -1 : 1);
+        const PetscReal wall = grid_.boundary(side).velocity[0];
+        const PetscReal area = volume / h[axis];
+        const PetscReal force = mu * (8 * wall - 9 * PetscRealPart(u(p)) +
+                                      PetscRealPart(u(second))) / (3 * h[axis]) * area;
+        sums[side == 5 ? 0 : 1] += force;
+      }
+    });
+    PetscCall(DMDAVecRestoreArrayRead(dm, local, &u.a));
+    PetscCall(DMRestoreLocalVector(dm, &local));
+    PetscCall(flow::owned_box(grid_.cell_dm(), &owned));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), source_, &source));
+    PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    flow::for_each(owned, [&](const flow::Index &q) {
+      sums[2] += PetscRealPart(source[q[2]][q[1]][q[0]][0]) * volume /
+                 PetscRealPart(eps[q[2]][q[1]][q[0]]);
+    });
+    PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), source_, &source));
+    PetscCallMPI(MPI_Allreduce(sums, out, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 

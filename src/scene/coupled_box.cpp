@@ -301,7 +301,7 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   PetscCall(PetscLogStagePush(coupling_stage_));
   PetscCall(update_fluid_fraction());
   PetscCall(sphere_view(&view));
-  PetscCall(coupling_.exchange_fields(view, dt, source_, coefficient_));
+  PetscCall(coupling_.exchange_fields(view, dt, source_, coefficient_, velocity_local_));
   PetscCall(fluid_.set_momentum_exchange(source_, coefficient_));
   // Balance: the momentum the fluid receives, sum_c S_c V_c dt, against the particles' drag.
   PetscReal sums[6];

@@ -44,26 +44,39 @@ foreach(buoyancy archimedes pressure_gradient)
                  CHECK "SegregationRest.${_check}"
                  LABELS verification TIMEOUT 300)
 endforeach()
-# The same bed sheared by the lid (0.083 m/s) for 0.6 s (42 fluid steps of 1.4e-2 s, the step
-# at which it burst; the case opts now take 8.75e-4 s for the bedload speed), with
-# either buoyancy model: with -V grad p the fluid force must stay the buoyancy (bounded) and the
-# run must agree with Archimedes' (tests/verification/segregation_check.cpp, SegregationSheared).
-# Before the fix of the implicit displacement's reference velocity (the step's mean velocity,
-# include/talus/coupling/exchange.hpp) the pressure_gradient run burst from t = 0.2 s on: the
-# fluid force alternated in sign from step to step and grew ~1.6x per step. About 25 s each.
-foreach(buoyancy archimedes pressure_gradient)
-  talus_add_case(NAME segregation_sheared_${buoyancy}
+# The same bed sheared by the lid (0.083 m/s) for 0.6 s with -coupling_buoyancy
+# pressure_gradient, at the lid's CFL step (1.4e-2 s asked, 1.0e-2 s granted by the advective CFL
+# 0.5): the fluid force must stay the buoyancy (bounded) and the liquid's stream-wise momentum
+# must balance (tests/verification/segregation_check.cpp, SegregationSheared). Before the fix of
+# the implicit displacement's reference velocity (the step's mean velocity,
+# include/talus/coupling/exchange.hpp) this run burst from t = 0.2 s on: the fluid force
+# alternated in sign from step to step and grew ~1.6x per step. About 25 s.
+talus_add_case(NAME segregation_sheared_pressure_gradient
+               ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
+                    -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
+                    -dem_friction 0.1 -segregation_settle_speed 1e-4
+                    -coupling_buoyancy pressure_gradient -t_final 0.6 -dt_max 1.4e-2
+                    -segregation_sample_interval 0.01 -segregation_average_start 0
+                    -output_interval 0 -progress_interval 1000
+               CHECK "SegregationSheared.*"
+               LABELS verification TIMEOUT 300)
+# Time-step convergence of the coupled sheared bed with -coupling_fluid_drag implicit
+# (include/talus/coupling/exchange.hpp): the same bed at fluid steps of 1.4e-2 s (the lid's CFL step: 1.0e-2 s granted),
+# 3.5e-3 s and 8.75e-4 s, 0.3 s of shear, profiles over 0.1-0.3 s; the 8.75e-4 s run is the
+# reference (tests/verification/segregation_check.cpp, SegregationTimeStep). The DEM work is
+# the same at every fluid step (0.3 s of 4.5 us sub-steps): 1-2 min each on a loaded machine.
+foreach(step 1.4e-2 3.5e-3 8.75e-4)
+  talus_add_case(NAME segregation_step_${step}
                  ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
                       -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
-                      -dem_friction 0.1 -segregation_settle_speed 1e-4
-                      -coupling_buoyancy ${buoyancy} -t_final 0.6 -dt_max 1.4e-2
-                      -segregation_sample_interval 0.01 -segregation_average_start 0
-                      -output_interval 0 -progress_interval 1000
-                 LABELS verification TIMEOUT 300)
+                      -dem_friction 0.1 -segregation_settle_speed 1e-4 -coupling_buoyancy archimedes
+                      -coupling_fluid_drag implicit -t_final 0.3 -dt_max ${step} -segregation_sample_interval 0.01
+                      -segregation_average_start 0.1 -output_interval 0 -progress_interval 1000
+                 LABELS "verification;slow" TIMEOUT 600)
 endforeach()
-add_test(NAME check.segregation_sheared
-         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=SegregationSheared.*)
-set_tests_properties(check.segregation_sheared PROPERTIES
-                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/segregation_sheared_pressure_gradient;TALUS_REFERENCE=${TALUS_TEST_OUTPUT}/segregation_sheared_archimedes"
-                     LABELS verification
-                     FIXTURES_REQUIRED "segregation_sheared_archimedes;segregation_sheared_pressure_gradient")
+add_test(NAME check.segregation_time_step
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=SegregationTimeStep.*)
+set_tests_properties(check.segregation_time_step PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/segregation_step_8.75e-4;TALUS_STEPS=${TALUS_TEST_OUTPUT}/segregation_step_1.4e-2,${TALUS_TEST_OUTPUT}/segregation_step_3.5e-3"
+                     LABELS "verification;slow"
+                     FIXTURES_REQUIRED "segregation_step_1.4e-2;segregation_step_3.5e-3;segregation_step_8.75e-4")

@@ -35,6 +35,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "test_support.hpp"
@@ -179,47 +180,131 @@ void check_bed_at_rest(bool pressure_gradient) {
 TEST(SegregationRest, Archimedes) { check_bed_at_rest(false); }
 TEST(SegregationRest, PressureGradient) { check_bed_at_rest(true); }
 
+namespace {
+
+double grain_volume() {
+  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
+  return M_PI / 6 *
+         (s.at("count_fine")[0] * std::pow(summary("d_fine"), 3) +
+          s.at("count_coarse")[0] * std::pow(summary("d_coarse"), 3));
+}
+
+// Mean of a time-series column over t >= t0.
+double window_mean(const std::map<std::string, std::vector<double>> &ts, const char *column,
+                   double t0) {
+  double sum = 0, n = 0;
+  for (std::size_t r = 0; r < ts.at("t").size(); ++r)
+    if (ts.at("t")[r] >= t0 - 1e-12) sum += ts.at(column)[r], n += 1;
+  return sum / n;
+}
+
+}  // namespace
+
 // SegregationSheared: the 700-grain bed sheared by the lid for 0.6 s with -coupling_buoyancy
-// pressure_gradient (TALUS_OUTPUT) against the same run with archimedes (TALUS_REFERENCE)
-// (tests/cases/segregation.cmake, segregation_sheared_*).
+// pressure_gradient at the lid's CFL step (tests/cases/segregation.cmake,
+// segregation_sheared_pressure_gradient). Two checks against references that do not come from
+// another run of the code:
 //  - bounded: on every step the whole vertical fluid force on the grains lies between 0.95 B
 //    and 1.15 B (B = rho_f g V; at rest it is B + D / eps_b = 1.05 B, see SegregationRest;
-//    measured 1.006-1.073 B). Before the fix of the implicit displacement's reference velocity
-//    (include/talus/coupling/exchange.hpp) it swung between -10 B and 3.5 B by t = 0.4 s;
-//  - agrees with Archimedes: the rms grain speed at the end within 25 % (measured 0.54 against
-//    0.59 mm/s; before the fix 40 mm/s), the mean stream-wise drag over 0.3-0.6 s within 20 %
-//    (measured 0.74 against 0.67 mN), the mean height of the fine grains within 0.05 mm.
-TEST(SegregationSheared, PressureGradientStaysBoundedAndMatchesArchimedes) {
-  const char *reference = std::getenv("TALUS_REFERENCE");
-  ASSERT_NE(reference, nullptr) << "TALUS_REFERENCE (the archimedes run) is not set";
-  const double d_f = summary("d_fine"), d_c = summary("d_coarse");
-  const auto s = talus::test::read_csv(dir() + "/segregation.csv");
-  const double volume = M_PI / 6 *
-                        (s.at("count_fine")[0] * std::pow(d_f, 3) +
-                         s.at("count_coarse")[0] * std::pow(d_c, 3));
-  const double buoyancy = kRhoF * kG * volume, mass = kRhoP * volume;
-  const auto pg = talus::test::read_csv(dir() + "/time_series.csv");
-  const auto ar = talus::test::read_csv(std::string(reference) + "/time_series.csv");
-  ASSERT_GE(pg.at("t").size(), 20u);
-  for (std::size_t r = 0; r < pg.at("t").size(); ++r) {
-    EXPECT_GT(pg.at("fluid_force_z")[r], 0.95 * buoyancy) << "t = " << pg.at("t")[r];
-    EXPECT_LT(pg.at("fluid_force_z")[r], 1.15 * buoyancy) << "t = " << pg.at("t")[r];
+//    measured 1.006-1.073 B). Catches the burst of the implicit displacement about the wrong
+//    reference velocity (include/talus/coupling/exchange.hpp: it swung between -10 B and 3.5 B
+//    by t = 0.4 s) and a pressure off hydrostatic (0.1 B with the viscous solve's gravity);
+//  - the stream-wise momentum balance of the liquid (src/scene/couette_segregation.cpp,
+//    stream_wise_balance). Per x-face the fluid solves rho du/dt = -dp/dx + div(tau) + F/eps;
+//    summed over the box, periodic in x, the pressure drops out and the viscous stress leaves
+//    the walls' shear: over the second half of the run
+//        F_lid + F_walls + sum_c S_c V / eps_c = d/dt sum rho u V   (~0: quasi-steady),
+//    F_lid = mu (8 U - 9 u_0 + u_1) / (3 h) summed over the lid's faces (the solver's quadratic
+//    wall ghost), F_walls the same at the floor and side walls (U = 0), S the exchange source
+//    the particles' drag is the reaction of (the code's balance column: to round-off). Asserted
+//    within 2 % of the lid force (measured 0.8 %). What breaks it: drag not returned to the
+//    liquid or returned where the grains are not (a kernel whose deposit is not the transpose
+//    of its gather), a lost or doubled implicit term (K (u^n - u^{n+1}) or the lumped -K u^n of
+//    -coupling_fluid_drag implicit), the exchange taken per unit volume of liquid twice or not
+//    at all (S instead of S / eps moves the sum by 7 % of the lid force), a wrong condition at
+//    the lid or a viscosity that is not mu (the lid force is 2.5x the plain Couette mu U / h A
+//    here, the side walls' corners taking most of it, so only the balance tells).
+//    And the lid drives the bed: the drag on the grains is 10-40 % of the lid force (measured
+//    16 %; a bed that felt no drag, or a lid that did not move the liquid, fails it).
+TEST(SegregationSheared, PressureGradientStaysBoundedAndLiquidMomentumBalances) {
+  const double buoyancy = kRhoF * kG * grain_volume();
+  const auto ts = talus::test::read_csv(dir() + "/time_series.csv");
+  const auto &t = ts.at("t");
+  ASSERT_GE(t.size(), 20u);
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    EXPECT_GT(ts.at("fluid_force_z")[r], 0.95 * buoyancy) << "t = " << t[r];
+    EXPECT_LT(ts.at("fluid_force_z")[r], 1.15 * buoyancy) << "t = " << t[r];
   }
-  auto rms_speed = [mass](const auto &ts) {
-    return std::sqrt(2 * ts.at("particle_ke").back() / mass);
-  };
-  auto mean_drag_x = [](const auto &ts) {
-    double sum = 0, n = 0;
-    for (std::size_t r = 0; r < ts.at("t").size(); ++r)
-      if (ts.at("t")[r] >= 0.5 * ts.at("t").back()) sum += ts.at("drag_x")[r], n += 1;
-    return sum / n;
-  };
-  const double v_pg = rms_speed(pg), v_ar = rms_speed(ar);
-  const double d_pg = mean_drag_x(pg), d_ar = mean_drag_x(ar);
-  EXPECT_NEAR(v_pg, v_ar, 0.25 * v_ar);
-  EXPECT_NEAR(d_pg, d_ar, 0.2 * std::abs(d_ar));
-  EXPECT_NEAR(pg.at("mean_height_fine").back(), ar.at("mean_height_fine").back(), 0.05e-3);
-  std::printf("sheared bed: rms grain speed %.3g m/s (archimedes %.3g), drag_x %.3g N "
-              "(archimedes %.3g)\n",
-              v_pg, v_ar, d_pg, d_ar);
+  const double t0 = 0.5 * t.back();
+  const double lid = window_mean(ts, "lid_force_x", t0);
+  const double walls = window_mean(ts, "wall_force_x", t0);
+  const double exchange = window_mean(ts, "exchange_force_x", t0);
+  const double drag = window_mean(ts, "drag_x", t0);
+  std::size_t first = 0;
+  while (t[first] < t0 - 1e-12) ++first;
+  const double rate = (ts.at("liquid_momentum_x").back() - ts.at("liquid_momentum_x")[first]) /
+                      (t.back() - t[first]);
+  const double residual = lid + walls + exchange - rate;
+  EXPECT_GT(lid, 0.0);
+  EXPECT_LT(std::abs(residual), 0.02 * lid);
+  EXPECT_GT(drag, 0.1 * lid);
+  EXPECT_LT(drag, 0.4 * lid);
+  std::printf("liquid x-momentum over t >= %.2f s: lid %.4g N + walls %.4g N + exchange %.4g N "
+              "= %.3g N against d/dt of its momentum %.3g N (residual %.2f %% of the lid); drag "
+              "on the grains %.4g N (%.1f %% of the lid)\n",
+              t0, lid, walls, exchange, lid + walls + exchange, rate, 100 * residual / lid, drag,
+              100 * drag / lid);
+}
+
+// SegregationTimeStep: the sheared 700-grain bed (archimedes buoyancy, -coupling_fluid_drag
+// implicit) at fluid steps of 1.4e-2 s (the lid's advective CFL grants
+// 1.0e-2 s), 3.5e-3 s and 8.75e-4 s, profiles over 0.1-0.3 s (tests/cases/segregation.cmake,
+// segregation_step_*). Against the 8.75e-4 s run (TALUS_OUTPUT; the others in TALUS_STEPS):
+//  - the mean stream-wise drag on the bed within 3 % (measured +1.0 % at 1.4e-2 s, +0.1 % at
+//    3.5e-3 s; with -coupling_fluid_drag reaction the 1.4e-2 s run was -79 %);
+//  - the mean stream-wise grain velocity of the bed's profile bins (from 1.5 mm below the bed
+//    surface to 1.5 mm above it, where grains are) within 35 % bin by bin (measured up to +29 %
+//    at 1.4e-2 s, in the bin at the surface, +7 % at 3.5e-3 s; reaction: -95 %);
+//  - the liquid's kinetic energy within 1 %;
+//  - convergence order of the grains' kinetic energy error: log4(e(1.4e-2) / e(3.5e-3)) >= 0.7.
+//    Measured against a 4.4e-4 s run: particle KE +23.6 %, +3.4 %, -0.3 % at 1.4e-2, 3.5e-3,
+//    8.75e-4 s (order 1.4 over the first factor 4), the surface bin's grain velocity +28 %,
+//    +6 %, -1 % (order 1.1): first order, as the particles see the last fluid step's velocity.
+TEST(SegregationTimeStep, LargeStepReproducesTheSmallStep) {
+  const char *steps = std::getenv("TALUS_STEPS");
+  ASSERT_NE(steps, nullptr) << "TALUS_STEPS (the larger-step runs) is not set";
+  const std::string list(steps);
+  const std::string coarse = list.substr(0, list.find(',')),
+                    medium = list.substr(list.find(',') + 1);
+  const auto ref = talus::test::read_csv(dir() + "/time_series.csv");
+  const auto ref_profile = talus::test::read_csv(dir() + "/bed_profile.csv");
+  const double surface = summary("bed_surface"), t0 = 0.1;
+  const double ref_drag = window_mean(ref, "drag_x", t0);
+  const double ref_ke = window_mean(ref, "particle_ke", t0);
+  const double ref_fluid_ke = window_mean(ref, "kinetic_energy", t0);
+  double error_ke[2] = {0, 0};
+  int k = 0;
+  for (const std::string &other : {coarse, medium}) {
+    const auto ts = talus::test::read_csv(other + "/time_series.csv");
+    const auto profile = talus::test::read_csv(other + "/bed_profile.csv");
+    const double drag = window_mean(ts, "drag_x", t0);
+    EXPECT_NEAR(drag, ref_drag, 0.03 * std::abs(ref_drag)) << other;
+    EXPECT_NEAR(window_mean(ts, "kinetic_energy", t0), ref_fluid_ke, 0.01 * ref_fluid_ke) << other;
+    const auto &z = ref_profile.at("z");
+    ASSERT_EQ(profile.at("z").size(), z.size());
+    double worst = 0;
+    for (std::size_t b = 0; b < z.size(); ++b) {
+      if (std::abs(z[b] - surface) > 1.5e-3) continue;
+      const double u = profile.at("u_x")[b], u_ref = ref_profile.at("u_x")[b];
+      EXPECT_NEAR(u, u_ref, 0.35 * std::abs(u_ref)) << other << " z = " << z[b];
+      worst = std::max(worst, std::abs(u / u_ref - 1));
+    }
+    error_ke[k++] = std::abs(window_mean(ts, "particle_ke", t0) / ref_ke - 1);
+    std::printf("%s: drag %+.2f %%, worst grain velocity bin %.1f %%, grain KE %+.1f %%\n",
+                other.c_str(), 100 * (drag / ref_drag - 1), 100 * worst,
+                100 * (window_mean(ts, "particle_ke", t0) / ref_ke - 1));
+  }
+  const double order = std::log(error_ke[0] / error_ke[1]) / std::log(4.0);
+  EXPECT_GE(order, 0.7);
+  std::printf("grain KE error order over 1.4e-2 -> 3.5e-3 s: %.2f\n", order);
 }

@@ -61,13 +61,44 @@
 //     displacement (tested; with the implicit one the particles' c_d part is the fluid's K term).
 //     When DEM migration reorders the spheres within a fluid step, deposit_impulses first
 //     puts the impulses so far into the source at the spheres' places (nothing is lost).
+//     That is -coupling_fluid_drag reaction (default). Its K (u^n - u^{n+1}) is the lumped
+//     linearisation of the smoothed reaction, G W^T B W u (G the smoother, W the kernel's
+//     gather, B = diag beta_p): their row sums agree, but where K varies over the smoothing
+//     length (the bed surface) the explicit reaction and the implicit K act on different
+//     cells, and above the bed, where G K is large and S small, K only adds the inertia dt K:
+//     the liquid spins up (1 + dt K / rho) times too slowly, a time-step error that cost the
+//     sheared Couette bed 95 % of its grain velocity at 1.4e-2 s (-79 % of its drag).
+//     -coupling_fluid_drag implicit takes the drag fully implicitly in the fluid velocity:
+//        S_c = - sum_p w_pc J_p / (V dt_f) + sum_p w_pc beta_p (W u^n)_p / V - K_c u^n_c,
+//        K_c = sum_p w_pc beta_p / V,   neither smoothed,
+//     so that the fluid's S + K (u^n - u^{n+1}) is sum_p w_pc beta_p (v_mean,p + (W u^n)_p -
+//     u_f,p) / V - K_c u^{n+1}_c: the drag K (u_p - u^{n+1}) toward the grains' mean velocity
+//     over the step, with no u^n left in it (no lag; the steady state is the same at any step).
+//     The lumping term's cell sum is zero (W is the transpose of the deposit, both at the
+//     spheres' present places), so S still sums to minus the particles' impulses to round-off.
+//     It is not smoothed: G K would spread the bed's resistance over the clear liquid (about
+//     0.5 K e^(-z/l) at a height z above the surface: 0.18 K at z = l, ~200x the viscous
+//     term mu / h_f^2 of the Couette layer) and brake the flow there; the kernel (-coupling_void_fraction divided) already spreads a
+//     sphere's drag over its volume. The fluid fraction is smoothed in both modes.
+//     Covered by tests/cases/segregation.cmake (segregation_step_*: the sheared bed at 1.4e-2 s
+//     reproduces the 8.75e-4 s run, first-order convergence). But it is another model than the
+//     smoothed reaction: in the tiny sheared bed at 8.75e-4 s its grains move 5x slower at the
+//     bed surface (u_x 5.6e-4 against 2.8e-3 m/s at 24.25 mm; drag -9 %): the paper's
+//     smoothing of the exchange (2 d_s) spreads the grains' reaction up into the liquid, which
+//     then drives the surface grains harder.
+//     -coupling_fluid_drag reaction_local keeps the smoothed reaction S and its steady state
+//     and takes K unsmoothed (no inertia above the bed): at 1.4e-2 s against the 8.75e-4 s run
+//     (same mode; which agrees with reaction within 6 %) drag -12 %, surface grain velocity
+//     -25 %, grain kinetic energy -53 % (reaction: -78 %, -75 %, -94 %); not yet converged
+//     enough for the large step (measured by hand, tiny sheared bed, not a test yet).
 // A drag law used out of range (particles larger than the averaging length, solid fraction
 // above random close packing) is warned about once, naming the smoothing length or cell size
 // that would be in range (regime.hpp); an explicit drag step above 2 tau is refused.
 //
 // Options: -drag_model, -coupling_drag_integration, -coupling_buoyancy,
 // -coupling_virtual_mass_coefficient (from the drag part); -coupling_void_fraction*,
-// -coupling_smoothing_length, -coupling_interpolation, -coupling_displacement (this part).
+// -coupling_smoothing_length, -coupling_interpolation, -coupling_displacement,
+// -coupling_fluid_drag reaction|implicit (this part).
 // Covered by tests/unit/coupling_exchange_test.cpp (momentum balance to round-off; a sphere
 // settling through the whole path reaches the Schiller-Naumann terminal velocity; explicit
 // refusal).
@@ -152,8 +183,10 @@ class MomentumExchange {
   PetscErrorCode kick(const SphereView &spheres, PetscReal h, const Vec3 &gravity,
                       std::span<const Vec3> other_force, std::span<Vec3> velocities);
   // Step 4: source (global, vector_dm) and coefficient (global, layout.dm); resets the impulses.
+  // `velocity_local`: the fluid's cell velocity u^n (ghosted local vector of vector_dm), needed
+  // with -coupling_fluid_drag implicit (else it may be nullptr).
   PetscErrorCode exchange_fields(const SphereView &spheres, PetscReal dt_fluid, Vec source,
-                                 Vec coefficient);
+                                 Vec coefficient, Vec velocity_local = nullptr);
   // Before the spheres are reordered or change rank within a fluid step (DEM migration):
   // deposits the reaction to the impulses accumulated so far at the spheres' present places
   // and zeroes them, so exchange_fields still returns the whole step's reaction. Call
@@ -176,6 +209,7 @@ class MomentumExchange {
  private:
   PetscErrorCode destroy();
   void resize(std::size_t n);
+  PetscErrorCode subtract_lumped_drag(Vec coefficient, Vec velocity_local, Vec source) const;
 
   CellLayout layout_;
   ParticleKernel kernel_;
@@ -195,6 +229,7 @@ class MomentumExchange {
   Vec3 step_impulse_ = Vec3::Zero(), last_step_impulse_ = Vec3::Zero();
   Vec3 step_fluid_impulse_ = Vec3::Zero(), last_step_fluid_impulse_ = Vec3::Zero();
   bool implicit_displacement_ = true;
+  enum class FluidDrag { reaction, implicit, reaction_local } fluid_drag_ = FluidDrag::reaction;
 
   // Per-sphere work arrays (reused: no allocation once the count is stable).
   std::vector<PetscReal> beta_, eps_p_, reynolds_, diameter_, rho_, mu_, m_eff_, k_p_, scratch_;
