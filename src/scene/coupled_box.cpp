@@ -127,7 +127,6 @@ PetscErrorCode CoupledBox::initial_state() {
   // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
   PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
 
-  PetscCall(check_single_spheres());
   PetscCall(dem_exchange_.setup(decomposition_));
   PetscCall(parallel::initial_rebuild(dem_, dem_exchange_, 0));
   PetscCall(connect_dem());
@@ -152,28 +151,23 @@ PetscErrorCode CoupledBox::place_body(dem::NewBody b) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode CoupledBox::check_single_spheres() const {
-  const auto &particles = dem_.particles();
-  PetscFunctionBeginUser;
-  PetscInt extra = particles.owned_spheres() - particles.owned_bodies();
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &extra, 1, MPIU_INT, MPI_SUM, ctx_.comm));
-  PetscCheck(extra == 0, ctx_.comm, PETSC_ERR_USER_INPUT,
-             "The coupled scenes take single spheres, but some bodies are clumps (%" PetscInt_FMT
-             " spheres more than bodies): give -dem_shapes sphere (clumps need their spheres' "
-             "drag summed per body, which the unresolved coupling does not do yet)",
-             extra);
-  PetscFunctionReturn(PETSC_SUCCESS);
+bool CoupledBox::clumps() const {
+  const auto &templates = dem_.particles().templates();
+  return std::any_of(templates.begin(), templates.end(),
+                     [](const dem::BodyTemplate &t) { return !t.is_single_sphere(); });
 }
 
-PetscErrorCode CoupledBox::sphere_view(coupling::SphereView *view) const {
+PetscErrorCode CoupledBox::sphere_view(coupling::SphereView *view) {
+  if (clumps()) return body_spheres_.view(dem_.particles(), view);
   return coupling::single_sphere_view(dem_.particles(), view);
 }
 
 PetscErrorCode CoupledBox::sample(const coupling::SphereView &view) {
   auto &b = dem_.particles().bodies();
   PetscFunctionBeginUser;
-  PetscCall(coupling_.sample_fluid(view, std::span<const dem::Vec3>(b.velocity.data(), view.size()),
-                                   velocity_local_, pressure_local_, rho_f_, mu_f_));
+  const auto velocities = clumps() ? body_spheres_.velocities(dem_.particles())
+                                   : std::span<const dem::Vec3>(b.velocity.data(), view.size());
+  PetscCall(coupling_.sample_fluid(view, velocities, velocity_local_, pressure_local_, rho_f_, mu_f_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -202,6 +196,10 @@ PetscErrorCode CoupledBox::connect_dem() {
     coupling::SphereView view;
     PetscFunctionBeginUser;
     PetscCall(sphere_view(&view));
+    if (clumps()) {
+      PetscCall(coupling_.kick_bodies(view, b, dem_.particles().owned_bodies(), h, dem_.gravity()));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     const std::size_t n = view.size();
     PetscCall(coupling_.kick(view, h, dem_.gravity(), std::span<const dem::Vec3>(b.force.data(), n),
                              std::span<dem::Vec3>(b.velocity.data(), n)));
@@ -215,6 +213,7 @@ PetscErrorCode CoupledBox::update_fluid_fraction() {
   PetscFunctionBeginUser;
   PetscCall(sphere_view(&view));
   PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
+  if (matrix_fluid_fraction_ != 1.0) PetscCall(VecScale(fluid_fraction_, matrix_fluid_fraction_));
   PetscReal eps_min;
   PetscCall(VecMin(fluid_fraction_, nullptr, &eps_min));
   phi_max_ = 1.0 - eps_min;
@@ -225,10 +224,19 @@ PetscErrorCode CoupledBox::update_fluid_fraction() {
 
 PetscErrorCode CoupledBox::max_particle_speed(PetscReal *speed) const {
   const auto &b = dem_.particles().bodies();
+  const auto &x = dem_.particles().spheres().position;
   PetscFunctionBeginUser;
   PetscReal v2 = 0.0;
-  for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
-    v2 = std::max(v2, b.velocity[i].squaredNorm());
+  for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i) {
+    if (b.sphere_count[i] == 1) {
+      v2 = std::max(v2, b.velocity[i].squaredNorm());
+      continue;
+    }
+    // A clump's spheres also move with its rotation: what moves them through the cells.
+    for (PetscInt p = b.first_sphere[i]; p < b.first_sphere[i] + b.sphere_count[i]; ++p)
+      v2 = std::max(v2, (b.velocity[i] + b.angular_velocity[i].cross(x[p] - b.position[i]))
+                            .squaredNorm());
+  }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &v2, 1, MPIU_REAL, MPI_MAX, ctx_.comm));
   *speed = std::sqrt(v2);
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -268,7 +276,6 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   // 2. The fluid at the spheres, held over the step.
   PetscCall(PetscLogStagePush(coupling_stage_));
   if (eps_bodies_ != body_count()) {
-    PetscCall(check_single_spheres());
     PetscCall(sphere_view(&view));
     PetscCall(coupling_.update_fluid_fraction(view, fluid_fraction_));
   }
@@ -390,22 +397,34 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
                                   static_cast<PetscReal>(steps_)};
   const std::vector<PetscReal> more = case_counters();
   counters.insert(counters.end(), more.begin(), more.end());
-  PetscCall(parallel::save_dem(hdf5, dem_state(), counters, coupling_.mean_velocity_words()));
+  // This rank's words: the coupling's (their number first), then the case's.
+  std::vector<PetscReal> words = coupling_.mean_velocity_words();
+  words.insert(words.begin(), static_cast<PetscReal>(words.size()));
+  const std::vector<PetscReal> case_words = case_rank_words();
+  words.insert(words.end(), case_words.begin(), case_words.end());
+  PetscCall(parallel::save_dem(hdf5, dem_state(), counters, words));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
   constexpr std::size_t own = 3;  // placed_, eps_bodies_, steps_
-  std::vector<PetscReal> counters, mean_velocities;
+  std::vector<PetscReal> counters, words;
   PetscFunctionBeginUser;
   PetscCall(FluidBox::load_checkpoint(hdf5));
   PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
-                               &counters, &mean_velocities));
-  coupling_.restore_mean_velocity_words(mean_velocities);
+                               &counters, &words));
+  // Empty on another rank count (see save_checkpoint for the layout).
+  const bool same_ranks = !words.empty();
+  const std::size_t coupling_words = same_ranks ? static_cast<std::size_t>(words[0]) : 0;
+  PetscCheck(!same_ranks || coupling_words + 1 <= words.size(), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint's coupling state of this rank is truncated: the file is corrupt.");
+  const std::span<const PetscReal> all(words);
+  coupling_.restore_mean_velocity_words(same_ranks ? all.subspan(1, coupling_words) : all);
   placed_ = static_cast<PetscInt>(counters[0]);
   eps_bodies_ = static_cast<PetscInt>(counters[1]);
   steps_ = static_cast<PetscInt>(counters[2]);
   PetscCall(restore_case_counters(std::span<const PetscReal>(counters).subspan(own)));
+  PetscCall(restore_case_rank_words(same_ranks ? all.subspan(1 + coupling_words) : all, same_ranks));
   // The fluid holds the last update's fluid fraction, eps^{n+1}: the coupling takes it back.
   PetscCall(VecCopy(fluid_.fluid_fraction(), fluid_fraction_));
   PetscCall(coupling_.restore_fluid_fraction(fluid_fraction_));

@@ -5,7 +5,9 @@
 // spheres of radius r this is in.settle's region -L/2+r..L/2-r, r..0.49 with all_in), then
 // gravity. Sizes, shapes and further batches or a feed come from the insertion options
 // (include/talus/dem/insertion.hpp), materials and contact models from the DEM options
-// (include/talus/dem/system.hpp); the walls are of -pour_wall_material.
+// (include/talus/dem/system.hpp); the walls are of -pour_wall_material. Walls of -dem_walls
+// (dem/walls.hpp: a moving piston, a rotating cylinder) are added to the box's; the initial
+// bodies are not kept clear of them.
 //
 // Options: -pour_count N, -pour_width L (m), -pour_height H (m), -pour_material NAME,
 //          -pour_wall_material NAME, -pour_settle_time t (s): the timing is split there into
@@ -13,8 +15,8 @@
 //          -pour_periodic_x: periodic in x instead of the two x walls.
 // Bulk packing fraction, as in.settle measures it: the volume of the bodies whose centre lies
 // in the core box 2 d from the side walls, 2 d above the floor and 3 d below the highest centre
-// (d = largest size class; 20, 20 and 30 mm in in.settle), over the core's volume; and the bed
-// fraction, all bodies over L^2 (z_max + d/2).
+// (d = largest size class; 20, 20 and 30 mm in in.settle), over the core's volume (NaN when the
+// bed is too thin to have a core); and the bed fraction, all bodies over L^2 (z_max + d/2).
 // Output: pour.csv in -output_dir, one row: count, width, zmax, n_core, phi_core, phi_bed,
 // spheres, steps, seconds, sphere_steps_per_s, settle_steps, settle_seconds,
 // settled_sphere_steps_per_s, neighbor_builds (neighbour-list builds, most of any rank; in
@@ -49,6 +51,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -99,9 +102,7 @@ class PourScene final : public Scene {
     PetscCall(opt::boolean(PetscOptionsObject, "-pour_periodic_x",
                            "Periodic in x instead of the two x walls", periodic_x_, &periodic_x_));
     PetscOptionsEnd();
-    PetscCheck(dem_.walls().empty(), ctx.comm, PETSC_ERR_USER_INPUT,
-               "The pour scene builds its own box walls from -pour_width and -pour_height; "
-               "remove -dem_walls.");
+    // Walls of -dem_walls (a piston, a rotating drum) come first, then the box's.
     const int body_material = dem_.materials().index(material);
     const int wall = dem_.materials().index(wall_material);
     const PetscReal h = 0.5 * width_;
@@ -315,7 +316,10 @@ class PourScene final : public Scene {
       sums[1] += v;
     }
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPIU_REAL, MPI_SUM, ctx_.comm));
-    const PetscReal phi_core = core.empty() ? 0.0 : sums[1] / core.volume();
+    // A bed thinner than 5 d has no core (the 10:1 polydisperse benchmark pour: 47 mm of bed
+    // under 30 mm grains): NaN, not a fraction of nothing that reads as a packing.
+    const PetscReal phi_core =
+        core.empty() ? std::numeric_limits<PetscReal>::quiet_NaN() : sums[1] / core.volume();
     const PetscReal phi_bed = sums[2] / (width_ * width_ * (zmax + 0.5 * d_max));
     // The slowest rank sets the pace.
     double seconds[2] = {pour_.seconds + settled_.seconds, settled_.seconds};

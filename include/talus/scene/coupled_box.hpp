@@ -61,6 +61,8 @@
 //     std::vector<PetscReal> case_counters() const override;  // state kept between steps
 //     PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override;  // (sums
 //         // of averages...), the same on every rank, for checkpoints
+//     std::vector<PetscReal> case_rank_words() const override;  // this rank's partial sums
+//     PetscErrorCode restore_case_rank_words(std::span<const PetscReal> w, bool same_ranks) override;
 //   };
 // Every hook has a do-nothing default. Cases: settling (src/scene/settling.cpp), packed_bed,
 // fluidised_bed.
@@ -70,6 +72,7 @@
 #include <string>
 #include <vector>
 
+#include "talus/coupling/body_spheres.hpp"
 #include "talus/coupling/exchange.hpp"
 #include "talus/dem/insertion.hpp"
 #include "talus/dem/output.hpp"
@@ -109,6 +112,13 @@ class CoupledBox : public FluidBox {
   }
   virtual std::vector<PetscReal> case_counters() const { return {}; }
   virtual PetscErrorCode restore_case_counters(std::span<const PetscReal>) { return PETSC_SUCCESS; }
+  // This rank's share of the case's state (partial sums), restored after the counters on the
+  // same rank count; on another, `same_ranks` is false, `words` empty, and the case continues
+  // from its counters alone.
+  virtual std::vector<PetscReal> case_rank_words() const { return {}; }
+  virtual PetscErrorCode restore_case_rank_words(std::span<const PetscReal> words, bool same_ranks) {
+    return PETSC_SUCCESS;
+  }
 
   // Helpers for cases.
   PetscMPIInt rank() const { return decomposition_.rank(); }
@@ -118,8 +128,9 @@ class CoupledBox : public FluidBox {
   PetscErrorCode place_body(dem::NewBody b);
   // Bodies in the run, all ranks: inserted + placed - removed.
   PetscInt body_count() const { return insertion_.inserted() + placed_ - removal_.removed(); }
-  // The owned spheres as the exchange sees them (single-sphere bodies).
-  PetscErrorCode sphere_view(coupling::SphereView *view) const;
+  // The owned spheres as the exchange sees them (single-sphere bodies, or the spheres of
+  // clumps when any template has several: coupling/body_spheres.hpp).
+  PetscErrorCode sphere_view(coupling::SphereView *view);
   PetscReal fluid_density() const { return rho_f_; }
   PetscReal fluid_viscosity() const { return mu_f_; }
   // Mean pressure of the cells of layer k along `axis` (collective).
@@ -132,6 +143,9 @@ class CoupledBox : public FluidBox {
   parallel::DemExchange dem_exchange_;
   coupling::CellLayout layout_;
   coupling::MomentumExchange coupling_;
+  // The fluid fraction of a fixed porous matrix without drag, multiplying the particles' before
+  // the fluid gets it (1: none). For verification scenes (couette_startup); set in setup_case.
+  PetscReal matrix_fluid_fraction_ = 1.0;
   Vec fluid_fraction_ = nullptr;  // global, cell DMDA
   Vec source_ = nullptr;          // global, fluid_.vector_dm()
   Vec coefficient_ = nullptr;     // global, cell DMDA
@@ -143,13 +157,15 @@ class CoupledBox : public FluidBox {
   PetscErrorCode add_box_walls(int wall_material);
   PetscErrorCode connect_dem();
   PetscErrorCode sample(const coupling::SphereView &view);
-  // Collective: clumps are refused at start-up and after insertions, naming -dem_shapes.
-  PetscErrorCode check_single_spheres() const;
+  // Whether any body template has several spheres (the same on every rank: the templates come
+  // from -dem_shapes): then the exchange works per sphere and kicks per body (kick_bodies).
+  bool clumps() const;
   PetscErrorCode update_fluid_fraction();
   PetscErrorCode max_particle_speed(PetscReal *speed) const;
   parallel::DemState dem_state() { return {dem_, dem_exchange_, insertion_, removal_}; }
 
   Vec velocity_local_ = nullptr, pressure_local_ = nullptr;  // ghosted copies for sampling
+  coupling::BodySpheres body_spheres_;
   io::FieldWriter coupling_writer_;
   dem::ParticleOutput particle_writer_;
   std::string material_, wall_material_;
