@@ -80,6 +80,10 @@ constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
 
 class CouetteSegregation final : public CoupledBox {
  public:
+  ~CouetteSegregation() override {
+    VecDestroy(&previous_velocity_);
+    VecDestroy(&velocity_);
+  }
   bool supports_checkpoint() const override { return true; }
   std::string checkpoint_signature() const override {
     return CoupledBox::checkpoint_signature() + " couette grains=" + std::to_string(count_) +
@@ -100,6 +104,7 @@ class CouetteSegregation final : public CoupledBox {
     PetscReal t;
     PetscFunctionBeginUser;
     PetscCall(CoupledBox::load_checkpoint(hdf5));
+    PetscCall(fluid_.cell_velocity(previous_velocity_));  // u^n of the next step's balance
     PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "deposition_seconds", PETSC_REAL, nullptr, &deposit_seconds_));
     PetscCall(io::checkpoint_time(hdf5, &t));
     PetscCall(open_series(t));
@@ -123,6 +128,10 @@ class CouetteSegregation final : public CoupledBox {
     const Vec3 lo = origin(), l = length();
     PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
     checkpoint_profile_sums_.assign(profiles_.sum_words(), 0.0);
+    // The liquid starts at rest: u^n of the first step's balance (stream_wise_balance).
+    PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &previous_velocity_));
+    PetscCall(VecDuplicate(previous_velocity_, &velocity_));
+    PetscCall(VecZeroEntries(previous_velocity_));
     // A restart takes the bed, its numbers and the samples from the checkpoint.
     if (ctx_.restarting) PetscFunctionReturn(PETSC_SUCCESS);
     PetscCall(deposit());
@@ -199,6 +208,7 @@ class CouetteSegregation final : public CoupledBox {
   PetscErrorCode after_step(PetscReal t) override {
     PetscFunctionBeginUser;
     if (t >= next_sample_ * (1 - 1e-12)) PetscCall(sample(t));
+    PetscCall(stream_wise_balance(balance_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
@@ -207,12 +217,9 @@ class CouetteSegregation final : public CoupledBox {
             "exchange_force_x", "liquid_momentum_x"};
   }
   PetscErrorCode case_values(std::vector<PetscReal> *values) override {
-    PetscReal balance[4];
-    PetscFunctionBeginUser;
-    PetscCall(stream_wise_balance(balance));
-    *values = {last_heights_[fine_], last_heights_[coarse_], balance[0], balance[1], balance[2],
-               balance[3]};
-    PetscFunctionReturn(PETSC_SUCCESS);
+    *values = {last_heights_[fine_], last_heights_[coarse_], balance_[0], balance_[1],
+               balance_[2], balance_[3]};
+    return PETSC_SUCCESS;
   }
 
   PetscErrorCode finish_case(PetscReal t) override {
@@ -406,16 +413,19 @@ class CouetteSegregation final : public CoupledBox {
   //   d/dt sum rho u V = F_lid + F_walls + sum_c S_c V / eps_c,
   // with the wall shear of the solver's quadratic ghost, mu (8 u_wall - 9 q_0 + q_1) / (3 h) per
   // face area (q_0, q_1 the first two values from the wall, include/talus/grid/grid.hpp) and
-  // F_pf ~ S (the exchange source; its K (u^n - u^{n+1}) part averages out in a steady state).
+  // F_pf = S + K (u^n - u^{n+1}) per cell (the exchange source and coefficient of the step just
+  // taken; cell velocities, so within the faces' averaging of the cells). Called once per fluid
+  // step (after_step): it then keeps u^{n+1} as the next step's u^n.
   // Out: lid force, floor + side-wall force, exchange force, sum rho u_x V (N, N, N, kg m/s).
-  PetscErrorCode stream_wise_balance(PetscReal out[4]) const {
+  PetscErrorCode stream_wise_balance(PetscReal out[4]) {
     DM dm = grid_.face_dm(0);
     Vec local;
     flow::View u;
     flow::Box owned;
-    const PetscScalar ****source;
-    const PetscScalar ***eps;
+    const PetscScalar ****source, ****u_old, ****u_new;
+    const PetscScalar ***eps, ***k;
     PetscFunctionBeginUser;
+    PetscCall(fluid_.cell_velocity(velocity_));
     const auto &h = grid_.spacing();
     const auto &n = grid_.cells();
     const PetscReal mu = fluid_viscosity(), rho = fluid_density(), volume = grid_.cell_volume();
@@ -443,11 +453,21 @@ class CouetteSegregation final : public CoupledBox {
     PetscCall(flow::owned_box(grid_.cell_dm(), &owned));
     PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), source_, &source));
     PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), coefficient_, &k));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), previous_velocity_, &u_old));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), velocity_, &u_new));
     flow::for_each(owned, [&](const flow::Index &q) {
-      sums[2] += PetscRealPart(source[q[2]][q[1]][q[0]][0]) * volume /
-                 PetscRealPart(eps[q[2]][q[1]][q[0]]);
+      const auto [i, j, l] = q;
+      const PetscReal implicit = PetscRealPart(k[l][j][i]) *
+                                 PetscRealPart(u_old[l][j][i][0] - u_new[l][j][i][0]);
+      sums[2] += (PetscRealPart(source[l][j][i][0]) + implicit) * volume /
+                 PetscRealPart(eps[l][j][i]);
     });
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), velocity_, &u_new));
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), previous_velocity_, &u_old));
+    PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), coefficient_, &k));
     PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    PetscCall(VecCopy(velocity_, previous_velocity_));
     PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), source_, &source));
     PetscCallMPI(MPI_Allreduce(sums, out, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -576,6 +596,9 @@ class CouetteSegregation final : public CoupledBox {
   PetscReal surface_ = 0, bulk_phi_ = 0, liquid_height_ = 0, reynolds_ = 0, shear_stress_ = 0;
   PetscReal shields_fine_ = 0, shields_coarse_ = 0;
   std::vector<PetscReal> last_heights_;
+  // The liquid's stream-wise balance of the last step, and the cell velocities it needs.
+  PetscReal balance_[4] = {0, 0, 0, 0};
+  Vec previous_velocity_ = nullptr, velocity_ = nullptr;
 };
 
 }  // namespace

@@ -213,11 +213,13 @@ double window_mean(const std::map<std::string, std::vector<double>> &ts, const c
 //    stream_wise_balance). Per x-face the fluid solves rho du/dt = -dp/dx + div(tau) + F/eps;
 //    summed over the box, periodic in x, the pressure drops out and the viscous stress leaves
 //    the walls' shear: over the second half of the run
-//        F_lid + F_walls + sum_c S_c V / eps_c = d/dt sum rho u V   (~0: quasi-steady),
+//        F_lid + F_walls + sum_c F_c V / eps_c = d/dt sum rho u V   (~0: quasi-steady),
 //    F_lid = mu (8 U - 9 u_0 + u_1) / (3 h) summed over the lid's faces (the solver's quadratic
-//    wall ghost), F_walls the same at the floor and side walls (U = 0), S the exchange source
-//    the particles' drag is the reaction of (the code's balance column: to round-off). Asserted
-//    within 2 % of the lid force (measured 0.8 %). What breaks it: drag not returned to the
+//    wall ghost), F_walls the same at the floor and side walls (U = 0), F = S + K (u^n - u^{n+1})
+//    the exchange force (S the source the particles' drag is the reaction of, the code's balance
+//    column: to round-off). Asserted within 2 % of the lid force (measured 0.16 %; the K part
+//    alone is 12 % of the lid force here, -coupling_fluid_drag reaction at 1.0e-2 s: the
+//    momentum the lag holds). What breaks it: drag not returned to the
 //    liquid or returned where the grains are not (a kernel whose deposit is not the transpose
 //    of its gather), a lost or doubled implicit term (K (u^n - u^{n+1}) or the lumped -K u^n of
 //    -coupling_fluid_drag implicit), the exchange taken per unit volume of liquid twice or not
@@ -225,7 +227,7 @@ double window_mean(const std::map<std::string, std::vector<double>> &ts, const c
 //    the lid or a viscosity that is not mu (the lid force is 2.5x the plain Couette mu U / h A
 //    here, the side walls' corners taking most of it, so only the balance tells).
 //    And the lid drives the bed: the drag on the grains is 10-40 % of the lid force (measured
-//    16 %; a bed that felt no drag, or a lid that did not move the liquid, fails it).
+//    11.5 %; a bed that felt no drag, or a lid that did not move the liquid, fails it).
 TEST(SegregationSheared, PressureGradientStaysBoundedAndLiquidMomentumBalances) {
   const double buoyancy = kRhoF * kG * grain_volume();
   const auto ts = talus::test::read_csv(dir() + "/time_series.csv");
