@@ -40,8 +40,10 @@
 // Outputs (in -output_dir): segregation_summary.json, segregation.csv (t, mean_height_fine,
 //   mean_height_coarse, count_fine, count_coarse), tracked_grains.csv (t, grain, id, x
 //   unwrapped, y, z, u_x, u_z), bed_profile.csv (z, phi, phi_fine, phi_coarse, u_x, after
-//   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse
-//   after CoupledBox's; CoupledBox's snapshots. Checkpoints (-checkpoint_interval, SIGTERM,
+//   deposition: phi_deposited); time-series columns mean_height_fine, mean_height_coarse and
+//   the liquid's stream-wise balance lid_force_x, wall_force_x, exchange_force_x,
+//   liquid_momentum_x (stream_wise_balance) after CoupledBox's; CoupledBox's snapshots.
+//   Checkpoints (-checkpoint_interval, SIGTERM,
 //   -restart): CoupledBox's state, the sample schedule, the deposition and bed numbers, the
 //   deposited profile, the running profile sums (each rank's, and their total for a restart
 //   on another rank count), the tracked grains and their unwrapping; a restart skips the
@@ -55,10 +57,11 @@
 #include <cstdio>
 #include <iterator>
 
-#include "talus/core/options.hpp"
-#include "talus/diagnostics/bed_statistics.hpp"
 #include <petscviewerhdf5.h>
 
+#include "talus/core/options.hpp"
+#include "talus/diagnostics/bed_statistics.hpp"
+#include "talus/flow/stencil.hpp"
 #include "talus/io/checkpoint.hpp"
 #include "talus/io/csv.hpp"
 #include "talus/scene/coupled_box.hpp"
@@ -77,6 +80,10 @@ constexpr PetscReal kPaperReynolds = 0.97, kPaperShields = 0.45;
 
 class CouetteSegregation final : public CoupledBox {
  public:
+  ~CouetteSegregation() override {
+    VecDestroy(&previous_velocity_);
+    VecDestroy(&velocity_);
+  }
   bool supports_checkpoint() const override { return true; }
   std::string checkpoint_signature() const override {
     return CoupledBox::checkpoint_signature() + " couette grains=" + std::to_string(count_) +
@@ -97,6 +104,7 @@ class CouetteSegregation final : public CoupledBox {
     PetscReal t;
     PetscFunctionBeginUser;
     PetscCall(CoupledBox::load_checkpoint(hdf5));
+    PetscCall(fluid_.cell_velocity(previous_velocity_));  // u^n of the next step's balance
     PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "deposition_seconds", PETSC_REAL, nullptr, &deposit_seconds_));
     PetscCall(io::checkpoint_time(hdf5, &t));
     PetscCall(open_series(t));
@@ -120,6 +128,10 @@ class CouetteSegregation final : public CoupledBox {
     const Vec3 lo = origin(), l = length();
     PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
     checkpoint_profile_sums_.assign(profiles_.sum_words(), 0.0);
+    // The liquid starts at rest: u^n of the first step's balance (stream_wise_balance).
+    PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &previous_velocity_));
+    PetscCall(VecDuplicate(previous_velocity_, &velocity_));
+    PetscCall(VecZeroEntries(previous_velocity_));
     // A restart takes the bed, its numbers and the samples from the checkpoint.
     if (ctx_.restarting) PetscFunctionReturn(PETSC_SUCCESS);
     PetscCall(deposit());
@@ -196,14 +208,17 @@ class CouetteSegregation final : public CoupledBox {
   PetscErrorCode after_step(PetscReal t) override {
     PetscFunctionBeginUser;
     if (t >= next_sample_ * (1 - 1e-12)) PetscCall(sample(t));
+    PetscCall(stream_wise_balance(balance_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
   std::vector<std::string> case_columns() const override {
-    return {"mean_height_fine", "mean_height_coarse"};
+    return {"mean_height_fine", "mean_height_coarse", "lid_force_x", "wall_force_x",
+            "exchange_force_x", "liquid_momentum_x"};
   }
   PetscErrorCode case_values(std::vector<PetscReal> *values) override {
-    *values = {last_heights_[fine_], last_heights_[coarse_]};
+    *values = {last_heights_[fine_], last_heights_[coarse_], balance_[0], balance_[1],
+               balance_[2], balance_[3]};
     return PETSC_SUCCESS;
   }
 
@@ -391,6 +406,73 @@ class CouetteSegregation final : public CoupledBox {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
+  // The stream-wise momentum balance of the liquid (collective). Per x-face the fluid solves
+  // rho du/dt = -dp/dx + div(tau) + F_pf / eps (include/talus/flow/fluid.hpp); summed over the
+  // faces of the box, periodic in x, the pressure telescopes away and div(tau) (uniform mu)
+  // leaves the viscous forces of the walls on the liquid:
+  //   d/dt sum rho u V = F_lid + F_walls + sum_c S_c V / eps_c,
+  // with the wall shear of the solver's quadratic ghost, mu (8 u_wall - 9 q_0 + q_1) / (3 h) per
+  // face area (q_0, q_1 the first two values from the wall, include/talus/grid/grid.hpp) and
+  // F_pf = S + K (u^n - u^{n+1}) per cell (the exchange source and coefficient of the step just
+  // taken; cell velocities, so within the faces' averaging of the cells). Called once per fluid
+  // step (after_step): it then keeps u^{n+1} as the next step's u^n.
+  // Out: lid force, floor + side-wall force, exchange force, sum rho u_x V (N, N, N, kg m/s).
+  PetscErrorCode stream_wise_balance(PetscReal out[4]) {
+    DM dm = grid_.face_dm(0);
+    Vec local;
+    flow::View u;
+    flow::Box owned;
+    const PetscScalar ****source, ****u_old, ****u_new;
+    const PetscScalar ***eps, ***k;
+    PetscFunctionBeginUser;
+    PetscCall(fluid_.cell_velocity(velocity_));
+    const auto &h = grid_.spacing();
+    const auto &n = grid_.cells();
+    const PetscReal mu = fluid_viscosity(), rho = fluid_density(), volume = grid_.cell_volume();
+    PetscReal sums[4] = {0, 0, 0, 0};
+    PetscCall(DMGetLocalVector(dm, &local));
+    PetscCall(DMGlobalToLocal(dm, fluid_.velocity()[0], INSERT_VALUES, local));
+    PetscCall(DMDAVecGetArrayRead(dm, local, &u.a));
+    PetscCall(flow::owned_box(dm, &owned));
+    flow::for_each(owned, [&](const flow::Index &p) {
+      sums[3] += rho * PetscRealPart(u(p)) * volume;
+      for (int side = 2; side < grid::n_sides; ++side) {  // ymin, ymax, zmin, zmax
+        const int axis = side / 2;
+        const bool high = side % 2 == 1;
+        if (p[axis] != (high ? n[axis] - 1 : 0)) continue;
+        const flow::Index second = flow::shifted(p, axis, high ? -1 : 1);
+        const PetscReal wall = grid_.boundary(side).velocity[0];
+        const PetscReal area = volume / h[axis];
+        const PetscReal force = mu * (8 * wall - 9 * PetscRealPart(u(p)) +
+                                      PetscRealPart(u(second))) / (3 * h[axis]) * area;
+        sums[side == 5 ? 0 : 1] += force;
+      }
+    });
+    PetscCall(DMDAVecRestoreArrayRead(dm, local, &u.a));
+    PetscCall(DMRestoreLocalVector(dm, &local));
+    PetscCall(flow::owned_box(grid_.cell_dm(), &owned));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), source_, &source));
+    PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), coefficient_, &k));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), previous_velocity_, &u_old));
+    PetscCall(DMDAVecGetArrayDOFRead(fluid_.vector_dm(), velocity_, &u_new));
+    flow::for_each(owned, [&](const flow::Index &q) {
+      const auto [i, j, l] = q;
+      const PetscReal implicit = PetscRealPart(k[l][j][i]) *
+                                 PetscRealPart(u_old[l][j][i][0] - u_new[l][j][i][0]);
+      sums[2] += (PetscRealPart(source[l][j][i][0]) + implicit) * volume /
+                 PetscRealPart(eps[l][j][i]);
+    });
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), velocity_, &u_new));
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), previous_velocity_, &u_old));
+    PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), coefficient_, &k));
+    PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), fluid_fraction_, &eps));
+    PetscCall(VecCopy(velocity_, previous_velocity_));
+    PetscCall(DMDAVecRestoreArrayDOFRead(fluid_.vector_dm(), source_, &source));
+    PetscCallMPI(MPI_Allreduce(sums, out, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
   PetscErrorCode rms_speed(PetscReal *rms) const {
     PetscFunctionBeginUser;
     const auto &b = dem_.particles().bodies();
@@ -514,6 +596,9 @@ class CouetteSegregation final : public CoupledBox {
   PetscReal surface_ = 0, bulk_phi_ = 0, liquid_height_ = 0, reynolds_ = 0, shear_stress_ = 0;
   PetscReal shields_fine_ = 0, shields_coarse_ = 0;
   std::vector<PetscReal> last_heights_;
+  // The liquid's stream-wise balance of the last step, and the cell velocities it needs.
+  PetscReal balance_[4] = {0, 0, 0, 0};
+  Vec previous_velocity_ = nullptr, velocity_ = nullptr;
 };
 
 }  // namespace
