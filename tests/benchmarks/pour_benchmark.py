@@ -10,9 +10,9 @@ Runs, each on one rank unless --np says otherwise:
 and reports sphere-steps per second (spheres x steps / wall time of the time steps; LIGGGHTS:
 its "Loop time" of the pour+settle and settled runs, insertion excluded on both sides), the
 CPU-time rates (user + sys of the whole process, less sensitive to a loaded machine), and the
-bulk packing fractions of both codes (in.settle's core-box measure; the 10:1 pour's bed, 47 mm
-under 30 mm grains, is too thin for that core box, 5 d_max high: its phi_core is nan and only
-its bed fraction, all grains over L^2 (z_max + d_max/2), is reported).
+bulk packing fractions of both codes (in.settle's core-box measure). The 10:1 and clump pours
+measure throughput only: they stop at 0.4-0.5 s, while some grains still fall or bounce, and a
+settled 10:1 bed (47 mm under 30 mm grains) is too thin for the core box, 5 d_max high.
 The last line reads
   sphere-steps/s talus=<rate> liggghts=<rate> ratio=<talus/liggghts>
 for the 10,000-sphere pour on one rank.
@@ -114,8 +114,7 @@ def main():
     us = lambda r: 1e6 / r["sphere_steps_per_s"]
     print(f"polydisperse 10:1 against monodisperse N=10000: pairs/sphere "
           f"{poly['pairs_per_sphere']:.2f} vs {t10['pairs_per_sphere']:.2f}, time per sphere-step "
-          f"{us(poly):.3f} us vs {us(t10):.3f} us (ratio {us(poly) / us(t10):.2f}), "
-          f"bed fraction {poly['phi_bed']:.4f} vs {t10['phi_bed']:.4f}", flush=True)
+          f"{us(poly):.3f} us vs {us(t10):.3f} us (ratio {us(poly) / us(t10):.2f})", flush=True)
     run_talus(a.talus, 1, ["-pour_count", "1250", "-pour_width", "0.20",
                            "-dem_size_diameters", "0.012",
                            "-dem_shapes", "${TALUS_DIR}/cases/shapes/elongated.shape",
