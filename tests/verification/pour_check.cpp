@@ -93,6 +93,8 @@ TEST(PourCheck, DampedFrictionalBedComesToRest) {
   const double median = speed[speed.size() / 2];
   const auto moving = std::count_if(speed.begin(), speed.end(), [&](double u) { return u > limit; });
   EXPECT_LT(median, limit);
+  // At the case's seed no grain keeps rolling, so the rms bound of before holds as well.
+  EXPECT_LT(std::sqrt(sum2 / speed.size()), limit);
   std::printf("damped frictional bed: median grain speed %.3g m/s (limit %.3g m/s), rms %.3g m/s, "
               "%td grains above the limit, fastest %.3g m/s\n",
               median, limit, std::sqrt(sum2 / speed.size()), moving, speed.back());
