@@ -102,15 +102,34 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
     rotate_anisotropic(q, L, I, dt);
 }
 
+namespace {
+
+// One body's pieces of the passes below, always inlined so that kick_drift fuses them.
+[[gnu::always_inline]] inline void kick_body(const BodyRows &b, PetscInt i, PetscReal h, const Vec3 &g) {
+  // Exactly h (F/m + g): a coupling kick hook doing the same is bit-identical (tested).
+  b.velocity[i] += h * (b.force[i] / b.mass[i] + g);
+  kick_angular(b, i, h);
+}
+
+[[gnu::always_inline]] inline void drift_body(const BodyRows &b, PetscInt i, PetscReal dt) {
+  b.position[i] += dt * b.velocity[i];
+  const Vec3 &I = b.moments[i];
+  // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
+  if (isotropic(I)) {
+    rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt / I.x());
+    return;
+  }
+  rotate_anisotropic(&b.orientation[i], b.angular_momentum[i], I, dt);
+  b.angular_velocity[i] = angular_velocity_of(b.orientation[i], b.angular_momentum[i], I);
+}
+
+}  // namespace
+
 void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity) {
   const BodyRows b(bodies);
   const Vec3 g = gravity;  // a copy: the stores may alias the caller's vector
-  for (PetscInt i = 0; i < owned; ++i) {
-    if (b.flags[i] & kFrozen) continue;
-    // Exactly h (F/m + g): a coupling kick hook doing the same is bit-identical (tested).
-    b.velocity[i] += h * (b.force[i] / b.mass[i] + g);
-    kick_angular(b, i, h);
-  }
+  for (PetscInt i = 0; i < owned; ++i)
+    if (!(b.flags[i] & kFrozen)) kick_body(b, i, h, g);
 }
 
 void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h) {
@@ -121,17 +140,17 @@ void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h) {
 
 void drift(Bodies &bodies, PetscInt owned, PetscReal dt) {
   const BodyRows b(bodies);
+  for (PetscInt i = 0; i < owned; ++i)
+    if (!(b.flags[i] & kFrozen)) drift_body(b, i, dt);
+}
+
+void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity, PetscReal dt) {
+  const BodyRows b(bodies);
+  const Vec3 g = gravity;
   for (PetscInt i = 0; i < owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
-    b.position[i] += dt * b.velocity[i];
-    const Vec3 &I = b.moments[i];
-    // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
-    if (isotropic(I)) {
-      rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt / I.x());
-      continue;
-    }
-    rotate_anisotropic(&b.orientation[i], b.angular_momentum[i], I, dt);
-    b.angular_velocity[i] = angular_velocity_of(b.orientation[i], b.angular_momentum[i], I);
+    kick_body(b, i, h, g);
+    drift_body(b, i, dt);
   }
 }
 

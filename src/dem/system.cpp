@@ -408,16 +408,21 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
     PetscFunctionReturn(PETSC_SUCCESS);
   };
   const PetscReal vmax = max_speed();  // the step limit uses the speeds the step starts with
+  // Parallel runs: how far the drift may still go before some list is stale (walls' motion
+  // included), reduced with the step limit. The margin is taken before the drift; the drift
+  // bound reads the kicked velocities and angular momenta, which the drift leaves unchanged, so
+  // it is taken after the drift, and so is the step limit: plain velocity Verlet then kicks and
+  // drifts in one pass over the bodies (kick_drift). A step over the limit still stops the run.
+  PetscReal room = after_drift_ ? neighbors_.margin(particles_, walls_) : PETSC_MAX_REAL;
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  PetscCall(half_kick());
-  PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
-  // Parallel runs: how far the drift may still go before some list is stale, from the kicked
-  // velocities (walls' motion included); reduced with the step limit.
-  PetscReal room = PETSC_MAX_REAL;
-  if (after_drift_) {
-    room = neighbors_.margin(particles_, walls_);
-    if (room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt) + max_wall_speed() * dt;
+  if (velocity_kick_) {
+    PetscCall(half_kick());
+    drift(b, particles_.owned_bodies(), dt);
+  } else {
+    kick_drift(b, particles_.owned_bodies(), 0.5 * dt, gravity_, dt);
   }
+  PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
+  if (after_drift_ && room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt) + max_wall_speed() * dt;
   PetscCall(step_limit(vmax, room, &limit, &rebuild));
   PetscCheck(dt <= limit.dt * (1.0 + 1e-12), comm_, PETSC_ERR_USER_INPUT,
              "The DEM time step %g s exceeds the safe limit %g s of the stiffest contact "
@@ -432,7 +437,6 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
              (double)limit.dashpot_step, limit.reason(), (double)contact_fraction_,
              (double)rayleigh_fraction_, (double)dashpot_contacts_);
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  drift(b, particles_.owned_bodies(), dt);
   for (auto &w : walls_) w->advance(dt);
   particles_.update_owned_spheres();
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));

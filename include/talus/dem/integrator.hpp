@@ -23,6 +23,10 @@ void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity);
 void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h);
 // x += dt v and the free-rotor drift of the orientation, for owned bodies that are not frozen.
 void drift(Bodies &bodies, PetscInt owned, PetscReal dt);
+// kick(h) then drift(dt) in one pass: bit for bit the same as the two calls (each body's update
+// depends on that body alone), with each body's columns read once instead of twice (the two
+// passes were a fifth of a pour's instructions and half its L1 read misses).
+void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity, PetscReal dt);
 // An upper bound on how far any sphere of the owned bodies moves in the next drift(dt), from
 // the (kicked) velocities and angular momenta now in the rows: |v| dt for the centre, plus for
 // clumps the chord of the rotation, at most 3 dt |L| / I_min times the distance of the
