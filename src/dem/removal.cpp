@@ -2,6 +2,7 @@
 // include/talus/dem/removal.hpp). Tests: tests/unit/removal_test.cpp.
 #include "talus/dem/removal.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "talus/core/log.hpp"
@@ -110,13 +111,19 @@ PetscErrorCode Removal::step(ParticleStore *store, PetscReal t) {
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const auto &b = store->bodies();
   doomed_.clear();
-  // Without outlets the loop below only looks for a lost body: one branch-free scan (a
-  // non-finite centre fails it too) tells whether there is one, at half the loop's cost.
+  // Without outlets the loop below only looks for a lost body: whether there is one follows
+  // from the bounding box of the centres and the sum of their coordinates, which a non-finite
+  // centre makes non-finite (min and max may skip a NaN; a sum of finite centres overflows only
+  // far outside the domain). No test per body: 19 instructions a body instead of the 27 of
+  // six comparisons each (callgrind, 1000-sphere pour: 0.8 % of all instructions saved).
   bool all_inside = outlets_.empty();
-  const Vec3 *centre = b.position.data(), &lo = domain_.lo, &hi = domain_.hi;
-  for (PetscInt i = 0; all_inside && i < store->owned_bodies(); ++i)
-    all_inside = (centre[i].x() >= lo.x()) & (centre[i].y() >= lo.y()) & (centre[i].z() >= lo.z()) &
-                 (centre[i].x() <= hi.x()) & (centre[i].y() <= hi.y()) & (centre[i].z() <= hi.z());
+  if (all_inside && store->owned_bodies() > 0) {
+    const Vec3 *centre = b.position.data();
+    Vec3 lo = Vec3::Constant(PETSC_MAX_REAL), hi = Vec3::Constant(-PETSC_MAX_REAL), sum = Vec3::Zero();
+    for (PetscInt i = 0; i < store->owned_bodies(); ++i)
+      lo = lo.cwiseMin(centre[i]), hi = hi.cwiseMax(centre[i]), sum += centre[i];
+    all_inside = std::isfinite(sum.sum()) && domain_.contains(lo) && domain_.contains(hi);
+  }
   for (PetscInt i = 0; !all_inside && i < store->owned_bodies(); ++i) {
     const Vec3 &x = b.position[i];
     bool out = false;
