@@ -11,6 +11,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g -DNDEBUG")
+# Opt-in: code for the CPU of the building machine (AVX2, ...). Off by default because such a
+# binary may not run on another machine (CI builds on a fresh one). -ffp-contract=off keeps GCC
+# from fusing a * b + c into FMA instructions, which round once instead of twice: so the native
+# binary gives the same numbers, bit for bit, as the portable one (measured on the DEM pour).
+option(TALUS_NATIVE "Compile for this machine's CPU (-march=native); the binary may not run elsewhere" OFF)
+if(TALUS_NATIVE)
+  string(APPEND CMAKE_CXX_FLAGS_RELEASE " -march=native -ffp-contract=off")
+endif()
 
 # Executables land at the top of the build tree: build/talus, build/talus_unit_tests, ...
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
