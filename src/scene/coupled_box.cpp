@@ -434,25 +434,23 @@ PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode CoupledBox::layer_mean_pressure(int axis, PetscInt k, PetscReal *p) const {
+PetscErrorCode CoupledBox::layer_means(Vec field, int axis, std::vector<PetscReal> *means) const {
   flow::Box owned;
   flow::View a;
   PetscFunctionBeginUser;
+  const PetscInt layers = grid_.cells()[axis];
+  std::vector<PetscReal> sums(2 * layers, 0.0);  // the values' sums, then the cell counts
   PetscCall(flow::owned_box(grid_.cell_dm(), &owned));
-  PetscReal sum[2] = {0, 0};
-  PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), fluid_.pressure(), &a.a));
-  if (k >= owned.lo[axis] && k < owned.hi[axis]) {
-    flow::Box layer = owned;
-    layer.lo[axis] = k;
-    layer.hi[axis] = k + 1;
-    flow::for_each(layer, [&](const flow::Index &q) {
-      sum[0] += PetscRealPart(a(q));
-      sum[1] += 1;
-    });
-  }
-  PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), fluid_.pressure(), &a.a));
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sum, 2, MPIU_REAL, MPI_SUM, ctx_.comm));
-  *p = sum[0] / sum[1];
+  PetscCall(DMDAVecGetArrayRead(grid_.cell_dm(), field, &a.a));
+  flow::for_each(owned, [&](const flow::Index &q) {
+    sums[q[axis]] += PetscRealPart(a(q));
+    sums[layers + q[axis]] += 1;
+  });
+  PetscCall(DMDAVecRestoreArrayRead(grid_.cell_dm(), field, &a.a));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<PetscMPIInt>(sums.size()),
+                             MPIU_REAL, MPI_SUM, ctx_.comm));
+  means->resize(layers);
+  for (PetscInt k = 0; k < layers; ++k) (*means)[k] = sums[k] / sums[layers + k];
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -4,10 +4,12 @@
 // above it the drag carries the bed and the pressure drop equals the bed's submerged weight per
 // unit area,
 //   W / A = sum_p m_p (1 - rho_f / rho_p) |g| / A.
-// The minimum fluidisation velocity is measured the way experiments do: the fixed-bed pressure
-// drops of two runs below it fitted by a U + b U^2 (Ergun's form), intersected with W / A; the
-// check compares it with Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7
-// (drag/correlations.hpp).
+// The minimum fluidisation velocity is measured from two runs below it, as experiments with
+// pressure taps in the bed do: the in-bed pressure gradient over the bed's submerged weight per
+// volume (below), fitted by a U + b U^2 (Ergun's form), where it reaches 1; the check compares
+// it with Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7 (drag/correlations.hpp),
+// and with Ergun at the bed's own porosity. The whole-bed drop intersected with W / A gives it
+// too, less well resolved (below).
 //
 // The column: the liquid enters through the bottom side (inflow) into a plenum of
 // -fluidised_bed_floor_layers cell layers of clear liquid, then passes the distributor, a DEM
@@ -20,16 +22,38 @@
 // to the end. Bodies come from the insertion options (-dem_insert_box above the floor,
 // -dem_insert_count, -dem_size_diameters).
 //
+// The in-bed measurement: the same time-mean pressure, less its hydrostatic part, between the
+// centres of two cell layers k0 < k1 inside the bed (-fluidised_bed_bed_layers), over their
+// distance, and the bed's own porosity there, the mean of the layers' fluid fractions weighted
+// as the faces between the two centres see them (1/2, 1, ..., 1, 1/2). The bed's fluidisation
+// condition there is this gradient reaching the submerged weight per volume
+// (1 - eps) (rho_p - rho_f) |g|. It leaves out the bed's two ends, which cells of two diameters
+// do not resolve: the fluid fraction jumps there from the packing's to 1 within a cell, and the
+// face between a packed and a clear cell takes the mean of the two cells' fluid fraction and
+// drag coefficient, so it carries about (eps / eps_face)^2 ~ 0.3 of the drag of the half cell
+// of packing it holds. Measured (U = 2.4 mm/s, cases/verification/fluidised-bed): the whole-bed
+// drop misses 5.2-5.9 Pa, 15-17 % of the in-bed gradient times the bed height, about 2 Pa at
+// the distributor and 3 Pa at the surface, whatever fraction of its top cell the bed fills
+// (0.29-0.93 with 1000-1200 spheres): a loss per end, not the top cell's fill.
+//
 // Options: -fluidised_bed_floor_layers n (default 2), -fluidised_bed_probe_layer k (default the
-// top cell layer), -fluidised_bed_average_from t (s, default 0: the whole run).
+// top cell layer), -fluidised_bed_bed_layers k0,k1 (default n+1,n+5; their centres must lie
+// inside the bed: checked at the end against the highest sphere top),
+// -fluidised_bed_average_from t (s, default 0: the whole run).
 // Time-series columns (after CoupledBox's): pressure_drop (Pa), weight_per_area (Pa),
 // bed_height (m, highest sphere top).
 // Output: fluidised_bed.csv (superficial_velocity, pressure_drop, weight_per_area, ratio,
-// bed_height, diameter, density, fluid_density, viscosity) and a RESULT line.
+// bed_height, bed_porosity, bed_pressure_gradient (Pa/m), bed_ratio (the gradient over the
+// submerged weight per volume (1 - eps) (rho_p - rho_f) |g|), diameter, density, fluid_density,
+// viscosity), fluidised_bed_profile.csv (per cell layer: z, fluid_fraction, drag_pressure (the
+// time-mean pressure less its hydrostatic part, relative to the probe layer)) and a RESULT
+// line.
 // Cases: cases/verification/fluidised-bed/fluidised_bed.opts. Tests: tests/cases/coupling.cmake
 // with tests/verification/coupling_check.cpp.
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "talus/core/options.hpp"
 #include "talus/io/csv.hpp"
@@ -51,6 +75,11 @@ class FluidisedBedScene final : public CoupledBox {
     PetscCall(opt::integer(PetscOptionsObject, "-fluidised_bed_probe_layer",
                            "Cell layer above the bed where the pressure drop ends", probe_, &probe_,
                            2));
+    const PetscInt defaults[2] = {floor_ + 1, floor_ + 5};
+    PetscCall(opt::integer_list(PetscOptionsObject, "-fluidised_bed_bed_layers",
+                                "Cell layers k0,k1 inside the bed between whose centres the in-bed "
+                                "pressure gradient and porosity are measured",
+                                defaults, bed_layers_, 0));
     PetscCall(opt::real(PetscOptionsObject, "-fluidised_bed_average_from",
                         "Start of the time average of the pressure drop (s)", average_from_,
                         &average_from_, opt::NonNegative));
@@ -60,6 +89,15 @@ class FluidisedBedScene final : public CoupledBox {
                "plenum (-fluidised_bed_floor_layers %" PetscInt_FMT "): use %" PetscInt_FMT
                " .. %" PetscInt_FMT,
                probe_, floor_, floor_ + 1, grid_.cells()[2] - 1);
+    PetscCheck(floor_ <= bed_layers_[0] && bed_layers_[0] < bed_layers_[1] &&
+                   bed_layers_[1] < probe_,
+               ctx_.comm, PETSC_ERR_USER_INPUT,
+               "-fluidised_bed_bed_layers %" PetscInt_FMT ",%" PetscInt_FMT " must be two cell "
+               "layers k0 < k1 between the distributor (layer %" PetscInt_FMT ") and the probe "
+               "layer %" PetscInt_FMT ": use %" PetscInt_FMT " <= k0 < k1 < %" PetscInt_FMT,
+               bed_layers_[0], bed_layers_[1], floor_, probe_, floor_, probe_);
+    fluid_fraction_sum_.assign(grid_.cells()[2], 0.0);
+    pressure_sum_.assign(grid_.cells()[2], 0.0);
     PetscCheck(grid_.periodic(0) && grid_.periodic(1) &&
                    grid_.boundary(4).type == grid::BoundaryType::inflow,
                ctx_.comm, PETSC_ERR_USER_INPUT,
@@ -82,13 +120,22 @@ class FluidisedBedScene final : public CoupledBox {
     return {"pressure_drop", "weight_per_area", "bed_height"};
   }
 
-  PetscErrorCode case_values(std::vector<PetscReal> *values) override {
-    PetscReal pp, pt;
-    PetscFunctionBeginUser;
+  // The pressure of each layer k less the liquid's hydrostatic difference to the probe layer:
+  // what the drag carries between k and the probe layer.
+  std::vector<PetscReal> drag_pressure(std::span<const PetscReal> p) const {
     const PetscReal h = grid_.spacing()[2], g = dem_.gravity().norm(), rho_f = fluid_density();
-    PetscCall(layer_mean_pressure(2, floor_ - 1, &pp));
-    PetscCall(layer_mean_pressure(2, probe_, &pt));
-    const PetscReal drop = pp - pt - rho_f * g * (probe_ - floor_ + 1) * h;
+    std::vector<PetscReal> excess(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      excess[k] = p[k] - p[probe_] - rho_f * g * (probe_ - static_cast<PetscReal>(k)) * h;
+    return excess;
+  }
+
+  PetscErrorCode case_values(std::vector<PetscReal> *values) override {
+    std::vector<PetscReal> p;
+    PetscFunctionBeginUser;
+    const PetscReal g = dem_.gravity().norm(), rho_f = fluid_density();
+    PetscCall(layer_means(fluid_.pressure(), 2, &p));
+    const PetscReal drop = drag_pressure(p)[floor_ - 1];
     const auto &b = dem_.particles().bodies();
     const auto &s = dem_.particles().spheres();
     PetscReal sums[4] = {0, 0, 0, 0};  // submerged weight, mass, volume-weighted d, volume
@@ -115,9 +162,15 @@ class FluidisedBedScene final : public CoupledBox {
   PetscErrorCode after_step(PetscReal t) override {
     PetscFunctionBeginUser;
     if (t < average_from_) PetscFunctionReturn(PETSC_SUCCESS);
-    std::vector<PetscReal> values;
+    std::vector<PetscReal> values, p, eps;
     PetscCall(case_values(&values));
     for (int k = 0; k < 3; ++k) sum_[k] += values[k];
+    PetscCall(layer_means(fluid_.pressure(), 2, &p));
+    PetscCall(layer_means(fluid_fraction_, 2, &eps));
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      pressure_sum_[k] += p[k];
+      fluid_fraction_sum_[k] += eps[k];
+    }
     ++samples_;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -128,34 +181,74 @@ class FluidisedBedScene final : public CoupledBox {
                "-fluidised_bed_average_from %g s lies after the end of the run: nothing was "
                "averaged; give a time before -t_final",
                (double)average_from_);
-    const PetscReal U = grid_.boundary(4).velocity[2];
+    const PetscReal U = grid_.boundary(4).velocity[2], h = grid_.spacing()[2];
     const PetscReal drop = sum_[0] / samples_, weight = sum_[1] / samples_,
                     height = sum_[2] / samples_;
+    const PetscInt k0 = bed_layers_[0], k1 = bed_layers_[1];
+    const PetscReal z0 = grid_.origin()[2];
+    PetscCheck(height >= z0 + (k1 + 1) * h, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "-fluidised_bed_bed_layers %" PetscInt_FMT ",%" PetscInt_FMT " reach above the bed "
+               "(highest sphere top %g m, layer %" PetscInt_FMT " ends at %g m): choose layers "
+               "below %" PetscInt_FMT,
+               k0, k1, (double)height, k1, (double)(z0 + (k1 + 1) * h),
+               static_cast<PetscInt>((height - z0) / h));
+    std::vector<PetscReal> p(pressure_sum_.size()), eps(p.size()), z(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      p[k] = pressure_sum_[k] / samples_;
+      eps[k] = fluid_fraction_sum_[k] / samples_;
+      z[k] = z0 + (static_cast<PetscReal>(k) + 0.5) * h;
+    }
+    const std::vector<PetscReal> excess = drag_pressure(p);
+    PetscReal porosity = 0.5 * (eps[k0] + eps[k1]);
+    for (PetscInt k = k0 + 1; k < k1; ++k) porosity += eps[k];
+    porosity /= k1 - k0;
+    PetscCheck(porosity < 1, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "-fluidised_bed_bed_layers %" PetscInt_FMT ",%" PetscInt_FMT " held no bodies: "
+               "choose layers inside the bed",
+               k0, k1);
+    const PetscReal gradient = (excess[k0] - excess[k1]) / ((k1 - k0) * h);
+    const PetscReal bed_ratio =
+        gradient / ((1 - porosity) * (density_ - fluid_density()) * dem_.gravity().norm());
     PetscCall(io::write_csv(ctx_.comm, ctx_.output_dir + "/fluidised_bed.csv",
                             {"superficial_velocity", "pressure_drop", "weight_per_area", "ratio",
-                             "bed_height", "diameter", "density", "fluid_density", "viscosity"},
-                            {{U}, {drop}, {weight}, {drop / weight}, {height}, {diameter_},
-                             {density_}, {fluid_density()}, {fluid_viscosity()}}));
+                             "bed_height", "bed_porosity", "bed_pressure_gradient", "bed_ratio",
+                             "diameter", "density", "fluid_density", "viscosity"},
+                            {{U}, {drop}, {weight}, {drop / weight}, {height}, {porosity},
+                             {gradient}, {bed_ratio}, {diameter_}, {density_}, {fluid_density()},
+                             {fluid_viscosity()}}));
+    PetscCall(io::write_csv(ctx_.comm, ctx_.output_dir + "/fluidised_bed_profile.csv",
+                            {"z", "fluid_fraction", "drag_pressure"}, {z, eps, excess}));
     PetscCall(PetscPrintf(ctx_.comm,
                           "RESULT fluidised_bed U=%g pressure_drop=%.6g weight_per_area=%.6g "
-                          "ratio=%.4f bed_height=%.4g\n",
+                          "ratio=%.4f bed_height=%.4g bed_porosity=%.4f bed_gradient=%.6g "
+                          "bed_ratio=%.4f\n",
                           (double)U, (double)drop, (double)weight, (double)(drop / weight),
-                          (double)height));
+                          (double)height, (double)porosity, (double)gradient, (double)bed_ratio));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  // The running averages, for checkpoints.
+  // The running averages, for checkpoints: samples, the three sums, then the layers' pressure
+  // and fluid-fraction sums.
   std::vector<PetscReal> case_counters() const override {
-    return {static_cast<PetscReal>(samples_), sum_[0], sum_[1], sum_[2]};
+    std::vector<PetscReal> c{static_cast<PetscReal>(samples_), sum_[0], sum_[1], sum_[2]};
+    c.insert(c.end(), pressure_sum_.begin(), pressure_sum_.end());
+    c.insert(c.end(), fluid_fraction_sum_.begin(), fluid_fraction_sum_.end());
+    return c;
   }
   PetscErrorCode restore_case_counters(std::span<const PetscReal> c) override {
+    const std::size_t layers = pressure_sum_.size();
     samples_ = static_cast<PetscInt>(c[0]);
     for (int k = 0; k < 3; ++k) sum_[k] = c[1 + k];
+    const auto p = c.subspan(4, layers), eps = c.subspan(4 + layers, layers);
+    pressure_sum_.assign(p.begin(), p.end());
+    fluid_fraction_sum_.assign(eps.begin(), eps.end());
     return PETSC_SUCCESS;
   }
 
  private:
   PetscInt floor_ = 2, probe_ = 0, samples_ = 0;
+  PetscInt bed_layers_[2] = {0, 0};
+  std::vector<PetscReal> pressure_sum_, fluid_fraction_sum_;  // per z layer, over the samples
   PetscReal average_from_ = 0.0, diameter_ = 0.0, density_ = 0.0;
   PetscReal sum_[3] = {0, 0, 0};
 };

@@ -24,6 +24,7 @@
 // Cases: cases/verification/packed-bed/*.opts. Tests: tests/cases/coupling.cmake with
 // tests/verification/coupling_check.cpp.
 #include <cmath>
+#include <vector>
 
 #include "talus/core/options.hpp"
 #include "talus/drag/correlations.hpp"
@@ -89,12 +90,11 @@ class PackedBedScene final : public CoupledBox {
   std::vector<std::string> case_columns() const override { return {"pressure_gradient"}; }
 
   PetscErrorCode case_values(std::vector<PetscReal> *values) override {
-    PetscReal pa, pb;
+    std::vector<PetscReal> p;
     PetscFunctionBeginUser;
     const PetscInt ka = k0_ + 2, kb = k1_ - 3;
-    PetscCall(layer_mean_pressure(2, ka, &pa));
-    PetscCall(layer_mean_pressure(2, kb, &pb));
-    gradient_ = (pa - pb) / ((kb - ka) * grid_.spacing()[2]);
+    PetscCall(layer_means(fluid_.pressure(), 2, &p));
+    gradient_ = (p[ka] - p[kb]) / ((kb - ka) * grid_.spacing()[2]);
     *values = {gradient_};
     PetscFunctionReturn(PETSC_SUCCESS);
   }

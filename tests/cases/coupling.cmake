@@ -41,8 +41,9 @@ foreach(U 1e-3 3e-3 1e-2 3e-2)
                  LABELS verification CHECK CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
 endforeach()
 # Liquid-fluidised bed: fixed-bed runs at 0.3 and 0.6 u_mf (Wen & Yu) and a fluidised run at 1.5
-# u_mf; the check (on the last run) intersects the fixed-bed pressure drop with the bed weight:
-# u_mf within 15 % of Wen & Yu. About 30 s each.
+# u_mf; the check (on the last run): the in-bed pressure gradient against Ergun at the bed's own
+# porosity within 5 %, u_mf where it carries the bed's weight within 15 % of Wen & Yu and 5 % of
+# Ergun's, from the whole-bed drop within 20 %. About 18 s CPU each.
 foreach(U 2.4e-3 4.8e-3 12e-3)
   talus_add_case(NAME fluidised_bed_U${U} ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
                  -bc_zmin_velocity 0,0,${U} LABELS verification)

@@ -11,20 +11,29 @@
 //    within 5 %, recomputed here from the case's U, eps, d (observed 1e-12 for Re_p 1-30: the
 //    Gidaspow drag of a uniform bed is Ergun's law, and the discrete VANS balance keeps it);
 //  - fluidised_bed (cases/verification/fluidised-bed): runs at 0.3 and 0.6 times the Wen & Yu
-//    minimum fluidisation velocity give the fixed bed's pressure drop, fitted (least squares) by
-//    Ergun's form a (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at
-//    eps = 0.4 (c changes by 3 % over eps 0.38-0.42; a free quadratic through two runs would
-//    amplify the packing noise); where it reaches the submerged weight per area W / A is the
-//    measured u_mf, within 20 % of
+//    minimum fluidisation velocity are fixed beds (porosity 0.383 inside); the pressure gradient
+//    measured inside the bed, between the centres of cell layers 3 and 7, matches Ergun's
+//    above at the bed's own porosity (from the run's CSV) within 5 % (observed -2.5 % and
+//    -2.1 %; -1.0 to -3.9 % over pours of 1000-1200 spheres, +0.2 % in a bed twice as tall:
+//    the random packing's scatter from pour to pour). That gradient over the bed's
+//    submerged weight per volume (1 - eps) (rho_p - rho_f) g, fitted (least squares) by
+//    Ergun's form a (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at the
+//    bed's porosity (a free quadratic through two runs would amplify the packing noise), reaches
+//    1 at the measured u_mf, within 15 % of
 //    Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7, Ar = rho_f (rho_p - rho_f) g d^3
-//    / mu^2 (observed +15 %; the half-filled cell at the top of an 8-cell bed drags less than a
-//    packed half-cell would). It was +8 to +9 %, within the former 15 %, while the DEM step
-//    ignored the stability of the dashpots (0.2 Hertz times; 0.117 now, src/dem/system.cpp):
-//    the bed jittered (grains' KE at 0.8 s 3.6e-10 J against 6.3e-13 J now) and compacted
-//    (largest cell solid fraction 0.69 against 0.67), which raised its pressure drop (U = 2.4
-//    mm/s: 0.265 against 0.233 W/A). A correlation fitted to scattered data sets this bound,
-//    not the solver: Ergun at the bed's own porosity would be the sharper reference;
-//    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.95);
+//    / mu^2 (observed +0.1 %; a correlation fitted to scattered data sets this bound, not the
+//    solver), and within 5 % of Ergun's u_mf at the bed's porosity, where Ergun's gradient
+//    equals the submerged weight per volume (observed +2.3 %: the gradient's -2.5 %).
+//    The whole-bed drop (plenum to above the bed) intersected with the submerged weight per
+//    area W / A gives u_mf within 20 % (observed +15.4 %; +8 to +9 % while the DEM step let the
+//    bed jitter and compact, before the dashpot limit of src/dem/system.cpp): the bed's two
+//    ends are not resolved by cells of two diameters and lose 5.2-5.9 Pa of its 36 Pa at
+//    U = 2.4 mm/s (about 2.5 Pa at the distributor, 3 Pa at the surface), whatever fraction
+//    (0.29-0.93) of its top cell the bed fills; a bed twice as tall loses 4.4 Pa of 77 (drop
+//    0.94 of the in-bed gradient times the bed height, against 0.85), so this error falls as
+//    1 / (bed height in cells) (src/scene/fluidised_bed.cpp);
+//    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.965;
+//    the in-bed gradient 1.024 of the weight per volume);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
 //    the drag impulse the particles received, to round-off: 1e-11 relative, the rounding of sums
 //    over 10^3-10^4 spheres and cells (observed 3e-16 for one sphere, 2e-12 for 1536).
@@ -55,6 +64,13 @@ double schiller_naumann_terminal(double rho_p, double rho_f, double mu, double d
   return 0.5 * (lo + hi) * mu / (rho_f * d);
 }
 
+// Ergun (1952): the pressure gradient through a fixed bed of porosity eps at superficial
+// velocity U.
+double ergun_gradient(double eps, double d, double mu, double rho, double U) {
+  return 150 * (1 - eps) * (1 - eps) * mu * U / (eps * eps * eps * d * d) +
+         1.75 * (1 - eps) * rho * U * U / (eps * eps * eps * d);
+}
+
 TEST(CouplingCheck, MomentumBalanceToRoundOff) {
   const auto series = read_csv(case_output_dir() + "/time_series.csv");
   const auto &balance = series.at("balance");
@@ -80,9 +96,7 @@ TEST(CouplingCheck, PackedBedPressureGradientMatchesErgun) {
   const auto r = read_csv(case_output_dir() + "/packed_bed.csv");
   const double U = r.at("superficial_velocity")[0], eps = r.at("porosity")[0],
                d = r.at("diameter")[0];
-  const double mu = 1e-3, rho = 1000;  // the case's water
-  const double ergun = 150 * (1 - eps) * (1 - eps) * mu * U / (eps * eps * eps * d * d) +
-                       1.75 * (1 - eps) * rho * U * U / (eps * eps * eps * d);
+  const double ergun = ergun_gradient(eps, d, 1e-3, 1000, U);  // the case's water
   const double measured = r.at("pressure_gradient")[0];
   EXPECT_NEAR(measured, ergun, 0.05 * ergun);
   std::printf("U %.3g m/s (Re_p %.3g): dp/dz %.6g Pa/m, Ergun %.6g Pa/m, error %.2e\n", U,
@@ -96,31 +110,70 @@ std::map<std::string, std::vector<double>> fluidised_run(const std::string &velo
                   "/fluidised_bed.csv");
 }
 
-TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
-  const auto a = fluidised_run("2.4e-3"), b = fluidised_run("4.8e-3"), c = fluidised_run("12e-3");
-  const double d = a.at("diameter")[0], rho_p = a.at("density")[0],
-               rho_f = a.at("fluid_density")[0], mu = a.at("viscosity")[0], g = 9.81;
-  const double ar = rho_f * (rho_p - rho_f) * g * d * d * d / (mu * mu);
-  const double wen_yu = mu * (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) / (rho_f * d);
-  // Fixed-bed branch dp = k (U + c U^2) through the two runs below u_mf.
-  const double c_ergun = 1.75 * rho_f * d / (150 * (1 - 0.4) * mu);
+// The fixed-bed runs below u_mf and the fluidised run above it (tests/cases/coupling.cmake).
+struct FluidisedRuns {
+  std::map<std::string, std::vector<double>> a = fluidised_run("2.4e-3"),
+                                              b = fluidised_run("4.8e-3"),
+                                              c = fluidised_run("12e-3");
+  double d = a.at("diameter")[0], rho_p = a.at("density")[0], rho_f = a.at("fluid_density")[0],
+         mu = a.at("viscosity")[0], g = 9.81;
+  double ar = rho_f * (rho_p - rho_f) * g * d * d * d / (mu * mu);
+  // The two fixed beds' own porosity, where the in-bed gradient is measured.
+  double eps = 0.5 * (a.at("bed_porosity")[0] + b.at("bed_porosity")[0]);
+};
+
+// u_mf where the fixed bed's measured drag, fitted (least squares through the origin) by Ergun's
+// form k (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at the bed's
+// porosity (a free quadratic through two runs would amplify the packing noise), carries the
+// bed: `carried` names the CSV column of measured drag over weight.
+double fitted_minimum_fluidisation(const FluidisedRuns &r, const std::string &carried) {
+  const double c = 1.75 * r.rho_f * r.d / (150 * (1 - r.eps) * r.mu);
   double xy = 0, xx = 0;
-  for (const auto *run : {&a, &b}) {
-    const double u = run->at("superficial_velocity")[0], x = u + c_ergun * u * u;
-    xy += x * run->at("pressure_drop")[0];
+  for (const auto *run : {&r.a, &r.b}) {
+    const double u = run->at("superficial_velocity")[0], x = u + c * u * u;
+    xy += x * run->at(carried)[0];
     xx += x * x;
   }
   const double k = xy / xx;
-  const double weight = 0.5 * (a.at("weight_per_area")[0] + b.at("weight_per_area")[0]);
-  const double u_mf = (-1 + std::sqrt(1 + 4 * c_ergun * weight / k)) / (2 * c_ergun);
-  EXPECT_LT(a.at("ratio")[0], 0.9);  // both still fixed beds
-  EXPECT_LT(b.at("ratio")[0], 0.9);
-  EXPECT_NEAR(u_mf, wen_yu, 0.20 * wen_yu);
-  EXPECT_NEAR(c.at("ratio")[0], 1.0, 0.10);  // fluidised: the liquid carries the bed
-  std::printf("u_mf measured %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): error %.2e; at U = %.3g m/s "
-              "pressure drop / weight %.3f\n",
-              u_mf, wen_yu, ar, u_mf / wen_yu - 1, c.at("superficial_velocity")[0],
-              c.at("ratio")[0]);
+  return (-1 + std::sqrt(1 + 4 * c / k)) / (2 * c);
+}
+
+TEST(CouplingCheck, FluidisedBedGradientMatchesErgunAtItsOwnPorosity) {
+  const FluidisedRuns r;
+  for (const auto *run : {&r.a, &r.b}) {
+    const double U = run->at("superficial_velocity")[0], eps = run->at("bed_porosity")[0];
+    const double ergun = ergun_gradient(eps, r.d, r.mu, r.rho_f, U);
+    const double measured = run->at("bed_pressure_gradient")[0];
+    EXPECT_NEAR(measured, ergun, 0.05 * ergun);
+    std::printf("U %.3g m/s: bed porosity %.4f, in-bed dp/dz %.6g Pa/m, Ergun %.6g Pa/m, error "
+                "%.2e\n",
+                U, eps, measured, ergun, measured / ergun - 1);
+  }
+}
+
+TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
+  const FluidisedRuns r;
+  const double wen_yu = r.mu * (std::sqrt(33.7 * 33.7 + 0.0408 * r.ar) - 33.7) / (r.rho_f * r.d);
+  // Ergun's gradient at the bed's porosity equal to its submerged weight per volume,
+  // (1 - eps) (rho_p - rho_f) g: 1.75 Re^2 + 150 (1 - eps) Re = eps^3 Ar.
+  const double b = 150 * (1 - r.eps) / 1.75,
+               ergun = r.mu * (-b + std::sqrt(b * b + 4 * r.eps * r.eps * r.eps * r.ar / 1.75)) /
+                       (2 * r.rho_f * r.d);
+  const double u_mf = fitted_minimum_fluidisation(r, "bed_ratio");
+  const double u_mf_whole_bed = fitted_minimum_fluidisation(r, "ratio");
+  EXPECT_LT(r.a.at("ratio")[0], 0.9);  // both still fixed beds
+  EXPECT_LT(r.b.at("ratio")[0], 0.9);
+  EXPECT_NEAR(u_mf, wen_yu, 0.15 * wen_yu);
+  EXPECT_NEAR(u_mf, ergun, 0.05 * ergun);
+  EXPECT_NEAR(u_mf_whole_bed, wen_yu, 0.20 * wen_yu);
+  EXPECT_NEAR(r.c.at("ratio")[0], 1.0, 0.10);  // fluidised: the liquid carries the bed
+  std::printf("u_mf in the bed %.4g m/s, from the whole-bed drop %.4g m/s; Ergun at the bed's "
+              "porosity %.4f: %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): errors %.2e against Wen & "
+              "Yu, %.2e against Ergun, whole bed %.2e against Wen & Yu; at U = %.3g m/s "
+              "pressure drop / weight %.3f (in the bed %.3f)\n",
+              u_mf, u_mf_whole_bed, r.eps, ergun, wen_yu, r.ar, u_mf / wen_yu - 1,
+              u_mf / ergun - 1, u_mf_whole_bed / wen_yu - 1, r.c.at("superficial_velocity")[0],
+              r.c.at("ratio")[0], r.c.at("bed_ratio")[0]);
 }
 
 }  // namespace

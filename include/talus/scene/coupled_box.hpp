@@ -133,8 +133,9 @@ class CoupledBox : public FluidBox {
   PetscErrorCode sphere_view(coupling::SphereView *view);
   PetscReal fluid_density() const { return rho_f_; }
   PetscReal fluid_viscosity() const { return mu_f_; }
-  // Mean pressure of the cells of layer k along `axis` (collective).
-  PetscErrorCode layer_mean_pressure(int axis, PetscInt k, PetscReal *p) const;
+  // Mean of a cell field (on grid_.cell_dm(): the pressure, fluid_fraction_) over each cell
+  // layer along `axis`, all layers at once (collective).
+  PetscErrorCode layer_means(Vec field, int axis, std::vector<PetscReal> *means) const;
 
   dem::DemSystem dem_;
   dem::Insertion insertion_;
