@@ -48,7 +48,7 @@
 // viscosity), fluidised_bed_profile.csv (per cell layer: z, fluid_fraction, drag_pressure (the
 // time-mean pressure less its hydrostatic part, relative to the probe layer)) and a RESULT
 // line.
-// Cases: cases/verification/fluidised-bed/fluidised_bed.opts. Tests: tests/cases/coupling.cmake
+// Cases: cases/verification/fluidised-bed/fluidised_bed.opts (and tall.opts after it). Tests: tests/cases/coupling.cmake
 // with tests/verification/coupling_check.cpp.
 #include <algorithm>
 #include <cmath>

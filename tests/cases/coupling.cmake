@@ -54,6 +54,26 @@ set_tests_properties(check.fluidised_bed PROPERTIES
                      ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_U12e-3"
                      LABELS verification
                      FIXTURES_REQUIRED "fluidised_bed_U2.4e-3;fluidised_bed_U4.8e-3;fluidised_bed_U12e-3")
+# The bed twice as tall (tall.opts: 2200 spheres, 36 cells): its unresolved ends weigh half as
+# much, and the whole-bed drop gives u_mf within 15 % of Wen & Yu too (besides the in-bed
+# references). About 40 s CPU each.
+foreach(U 2.4e-3 4.8e-3)
+  talus_add_case(NAME fluidised_bed_tall_U${U}
+                 ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                      -options_file ${_cpl}/fluidised-bed/tall.opts -bc_zmin_velocity 0,0,${U}
+                 LABELS verification)
+endforeach()
+add_test(NAME check.fluidised_bed_tall
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=CouplingCheck.TallFluidisedBed*)
+set_tests_properties(check.fluidised_bed_tall PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_tall_U4.8e-3"
+                     LABELS verification
+                     FIXTURES_REQUIRED "fluidised_bed_tall_U2.4e-3;fluidised_bed_tall_U4.8e-3")
+# In-bed probes outside the bed are refused at start-up.
+talus_add_failure_test(NAME fluidised_bed_layers_reversed
+                       ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                            -fluidised_bed_bed_layers 7,3
+                       MESSAGE "-fluidised_bed_bed_layers 7,3 must be two cell layers k0 < k1 between the distributor \\(layer 2\\) and the probe layer 21")
 # Momentum balance to round-off on 2 and 4 ranks while the bed is poured: bodies migrate between
 # ranks within fluid steps (the impulses are deposited before each migration).
 foreach(np 2 4)

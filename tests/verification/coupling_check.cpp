@@ -32,6 +32,10 @@
 //    (0.29-0.93) of its top cell the bed fills; a bed twice as tall loses 4.4 Pa of 77 (drop
 //    0.94 of the in-bed gradient times the bed height, against 0.85), so this error falls as
 //    1 / (bed height in cells) (src/scene/fluidised_bed.cpp);
+//    that taller bed (cases/verification/fluidised-bed/tall.opts, 14.5 cell layers against 7.3)
+//    passes the same in-bed checks (gradient +0.2 % and -1.8 % from Ergun, u_mf -2.3 % from Wen
+//    & Yu and +1.8 % from Ergun's) and its whole-bed drop gives u_mf within 15 % of Wen & Yu
+//    (observed +1.3 %; +5.5 % from Ergun's at its porosity 0.381, +18 % for the short bed);
 //    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.965;
 //    the in-bed gradient 1.024 of the weight per volume);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
@@ -103,22 +107,24 @@ TEST(CouplingCheck, PackedBedPressureGradientMatchesErgun) {
               r.at("reynolds")[0], measured, ergun, measured / ergun - 1);
 }
 
-// The fluidised-bed runs are siblings of this check's case output (tests/cases/coupling.cmake).
-std::map<std::string, std::vector<double>> fluidised_run(const std::string &velocity) {
+// The fluidised-bed runs `name`_U<velocity> are siblings of this check's case output
+// (tests/cases/coupling.cmake).
+std::map<std::string, std::vector<double>> fluidised_run(const std::string &name,
+                                                         const std::string &velocity) {
   const std::string dir = case_output_dir();
-  return read_csv(dir.substr(0, dir.find_last_of('/')) + "/fluidised_bed_U" + velocity +
+  return read_csv(dir.substr(0, dir.find_last_of('/')) + "/" + name + "_U" + velocity +
                   "/fluidised_bed.csv");
 }
 
-// The fixed-bed runs below u_mf and the fluidised run above it (tests/cases/coupling.cmake).
-struct FluidisedRuns {
-  std::map<std::string, std::vector<double>> a = fluidised_run("2.4e-3"),
-                                              b = fluidised_run("4.8e-3"),
-                                              c = fluidised_run("12e-3");
+// A bed's two fixed-bed runs, at 0.3 and 0.6 times the Wen & Yu u_mf.
+struct FixedBeds {
+  explicit FixedBeds(const std::string &name)
+      : a(fluidised_run(name, "2.4e-3")), b(fluidised_run(name, "4.8e-3")) {}
+  std::map<std::string, std::vector<double>> a, b;
   double d = a.at("diameter")[0], rho_p = a.at("density")[0], rho_f = a.at("fluid_density")[0],
          mu = a.at("viscosity")[0], g = 9.81;
   double ar = rho_f * (rho_p - rho_f) * g * d * d * d / (mu * mu);
-  // The two fixed beds' own porosity, where the in-bed gradient is measured.
+  // The two beds' own porosity, where the in-bed gradient is measured.
   double eps = 0.5 * (a.at("bed_porosity")[0] + b.at("bed_porosity")[0]);
 };
 
@@ -126,7 +132,7 @@ struct FluidisedRuns {
 // form k (U + c U^2) with Ergun's ratio c = 1.75 rho_f d / (150 (1 - eps) mu) at the bed's
 // porosity (a free quadratic through two runs would amplify the packing noise), carries the
 // bed: `carried` names the CSV column of measured drag over weight.
-double fitted_minimum_fluidisation(const FluidisedRuns &r, const std::string &carried) {
+double fitted_minimum_fluidisation(const FixedBeds &r, const std::string &carried) {
   const double c = 1.75 * r.rho_f * r.d / (150 * (1 - r.eps) * r.mu);
   double xy = 0, xx = 0;
   for (const auto *run : {&r.a, &r.b}) {
@@ -138,8 +144,32 @@ double fitted_minimum_fluidisation(const FluidisedRuns &r, const std::string &ca
   return (-1 + std::sqrt(1 + 4 * c / k)) / (2 * c);
 }
 
-TEST(CouplingCheck, FluidisedBedGradientMatchesErgunAtItsOwnPorosity) {
-  const FluidisedRuns r;
+// The minimum fluidisation velocity of a bed, measured and from the references (m/s).
+struct MinimumFluidisation {
+  double in_bed, whole_bed, wen_yu, ergun;
+};
+
+MinimumFluidisation minimum_fluidisation(const FixedBeds &r) {
+  const double wen_yu = r.mu * (std::sqrt(33.7 * 33.7 + 0.0408 * r.ar) - 33.7) / (r.rho_f * r.d);
+  // Ergun's gradient at the bed's porosity equal to its submerged weight per volume,
+  // (1 - eps) (rho_p - rho_f) g: 1.75 Re^2 + 150 (1 - eps) Re = eps^3 Ar.
+  const double b = 150 * (1 - r.eps) / 1.75,
+               ergun = r.mu * (-b + std::sqrt(b * b + 4 * r.eps * r.eps * r.eps * r.ar / 1.75)) /
+                       (2 * r.rho_f * r.d);
+  const MinimumFluidisation m{fitted_minimum_fluidisation(r, "bed_ratio"),
+                              fitted_minimum_fluidisation(r, "ratio"), wen_yu, ergun};
+  EXPECT_LT(r.a.at("ratio")[0], 0.9);  // both still fixed beds
+  EXPECT_LT(r.b.at("ratio")[0], 0.9);
+  std::printf("u_mf in the bed %.4g m/s, from the whole-bed drop %.4g m/s; Ergun at the bed's "
+              "porosity %.4f: %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): errors %.2e against Wen & "
+              "Yu, %.2e against Ergun, whole bed %.2e against Wen & Yu\n",
+              m.in_bed, m.whole_bed, r.eps, ergun, wen_yu, r.ar, m.in_bed / wen_yu - 1,
+              m.in_bed / ergun - 1, m.whole_bed / wen_yu - 1);
+  return m;
+}
+
+// The in-bed gradient of both fixed beds against Ergun at each bed's own porosity, within 5 %.
+void expect_ergun_at_own_porosity(const FixedBeds &r) {
   for (const auto *run : {&r.a, &r.b}) {
     const double U = run->at("superficial_velocity")[0], eps = run->at("bed_porosity")[0];
     const double ergun = ergun_gradient(eps, r.d, r.mu, r.rho_f, U);
@@ -151,29 +181,29 @@ TEST(CouplingCheck, FluidisedBedGradientMatchesErgunAtItsOwnPorosity) {
   }
 }
 
+TEST(CouplingCheck, FluidisedBedGradientMatchesErgunAtItsOwnPorosity) {
+  expect_ergun_at_own_porosity(FixedBeds("fluidised_bed"));
+}
+
 TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
-  const FluidisedRuns r;
-  const double wen_yu = r.mu * (std::sqrt(33.7 * 33.7 + 0.0408 * r.ar) - 33.7) / (r.rho_f * r.d);
-  // Ergun's gradient at the bed's porosity equal to its submerged weight per volume,
-  // (1 - eps) (rho_p - rho_f) g: 1.75 Re^2 + 150 (1 - eps) Re = eps^3 Ar.
-  const double b = 150 * (1 - r.eps) / 1.75,
-               ergun = r.mu * (-b + std::sqrt(b * b + 4 * r.eps * r.eps * r.eps * r.ar / 1.75)) /
-                       (2 * r.rho_f * r.d);
-  const double u_mf = fitted_minimum_fluidisation(r, "bed_ratio");
-  const double u_mf_whole_bed = fitted_minimum_fluidisation(r, "ratio");
-  EXPECT_LT(r.a.at("ratio")[0], 0.9);  // both still fixed beds
-  EXPECT_LT(r.b.at("ratio")[0], 0.9);
-  EXPECT_NEAR(u_mf, wen_yu, 0.15 * wen_yu);
-  EXPECT_NEAR(u_mf, ergun, 0.05 * ergun);
-  EXPECT_NEAR(u_mf_whole_bed, wen_yu, 0.20 * wen_yu);
-  EXPECT_NEAR(r.c.at("ratio")[0], 1.0, 0.10);  // fluidised: the liquid carries the bed
-  std::printf("u_mf in the bed %.4g m/s, from the whole-bed drop %.4g m/s; Ergun at the bed's "
-              "porosity %.4f: %.4g m/s, Wen & Yu %.4g m/s (Ar %.4g): errors %.2e against Wen & "
-              "Yu, %.2e against Ergun, whole bed %.2e against Wen & Yu; at U = %.3g m/s "
-              "pressure drop / weight %.3f (in the bed %.3f)\n",
-              u_mf, u_mf_whole_bed, r.eps, ergun, wen_yu, r.ar, u_mf / wen_yu - 1,
-              u_mf / ergun - 1, u_mf_whole_bed / wen_yu - 1, r.c.at("superficial_velocity")[0],
-              r.c.at("ratio")[0], r.c.at("bed_ratio")[0]);
+  const auto m = minimum_fluidisation(FixedBeds("fluidised_bed"));
+  EXPECT_NEAR(m.in_bed, m.wen_yu, 0.15 * m.wen_yu);
+  EXPECT_NEAR(m.in_bed, m.ergun, 0.05 * m.ergun);
+  EXPECT_NEAR(m.whole_bed, m.wen_yu, 0.20 * m.wen_yu);
+  const auto fluidised = fluidised_run("fluidised_bed", "12e-3");
+  EXPECT_NEAR(fluidised.at("ratio")[0], 1.0, 0.10);  // the liquid carries the bed
+  std::printf("at U = %.3g m/s pressure drop / weight %.3f (in the bed %.3f)\n",
+              fluidised.at("superficial_velocity")[0], fluidised.at("ratio")[0],
+              fluidised.at("bed_ratio")[0]);
+}
+
+TEST(CouplingCheck, TallFluidisedBedWholeBedMinimumFluidisationVelocityMatchesWenYu) {
+  const FixedBeds tall("fluidised_bed_tall");
+  expect_ergun_at_own_porosity(tall);
+  const auto m = minimum_fluidisation(tall);
+  EXPECT_NEAR(m.in_bed, m.wen_yu, 0.15 * m.wen_yu);
+  EXPECT_NEAR(m.in_bed, m.ergun, 0.05 * m.ergun);
+  EXPECT_NEAR(m.whole_bed, m.wen_yu, 0.15 * m.wen_yu);
 }
 
 }  // namespace
