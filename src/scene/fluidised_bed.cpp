@@ -32,9 +32,9 @@
 // face between a packed and a clear cell takes the mean of the two cells' fluid fraction and
 // drag coefficient, so it carries about (eps / eps_face)^2 ~ 0.3 of the drag of the half cell
 // of packing it holds. Measured (U = 2.4 mm/s, cases/verification/fluidised-bed): the whole-bed
-// drop misses 5.2-5.9 Pa, 15-17 % of the in-bed gradient times the bed height, about 2 Pa at
-// the distributor and 3 Pa at the surface, whatever fraction of its top cell the bed fills
-// (0.29-0.93 with 1000-1200 spheres): a loss per end, not the top cell's fill.
+// drop misses 5.2-5.9 Pa, 15-17 % of the in-bed gradient times the bed height, 2.1-2.6 Pa at
+// the distributor and 2.5-3.4 Pa at the surface, whatever fraction of its top cell the bed
+// fills (0.29-0.93 with 1000-1200 spheres): a loss per end, not the top cell's fill.
 //
 // Options: -fluidised_bed_floor_layers n (default 2), -fluidised_bed_probe_layer k (default the
 // top cell layer), -fluidised_bed_bed_layers k0,k1 (default n+1,n+5; their centres must lie
@@ -48,8 +48,8 @@
 // viscosity), fluidised_bed_profile.csv (per cell layer: z, fluid_fraction, drag_pressure (the
 // time-mean pressure less its hydrostatic part, relative to the probe layer)) and a RESULT
 // line.
-// Cases: cases/verification/fluidised-bed/fluidised_bed.opts (and tall.opts after it). Tests: tests/cases/coupling.cmake
-// with tests/verification/coupling_check.cpp.
+// Cases: cases/verification/fluidised-bed/fluidised_bed.opts (and tall.opts after it).
+// Tests: tests/cases/coupling.cmake with tests/verification/coupling_check.cpp.
 #include <algorithm>
 #include <cmath>
 #include <span>

@@ -28,7 +28,7 @@
 //    area W / A gives u_mf within 20 % (observed +15.4 %; +8 to +9 % while the DEM step let the
 //    bed jitter and compact, before the dashpot limit of src/dem/system.cpp): the bed's two
 //    ends are not resolved by cells of two diameters and lose 5.2-5.9 Pa of its 36 Pa at
-//    U = 2.4 mm/s (about 2.5 Pa at the distributor, 3 Pa at the surface), whatever fraction
+//    U = 2.4 mm/s (2.1-2.6 Pa at the distributor, 2.5-3.4 Pa at the surface), whatever fraction
 //    (0.29-0.93) of its top cell the bed fills; a bed twice as tall loses 4.4 Pa of 77 (drop
 //    0.94 of the in-bed gradient times the bed height, against 0.85), so this error falls as
 //    1 / (bed height in cells) (src/scene/fluidised_bed.cpp);
