@@ -1,7 +1,8 @@
 // Momentum balance of the exchange for every combination it offers (include/talus/coupling/
 // exchange.hpp): -coupling_buoyancy pressure_gradient|archimedes|none x
 // -coupling_drag_integration explicit|implicit|exponential x -coupling_displacement
-// implicit|explicit. Over one fluid step of 10 DEM sub-steps, 60 spheres (every third frozen)
+// implicit|explicit, and (EveryFluidDrag, with smoothing over 2 cells) -coupling_fluid_drag
+// reaction|reaction_local|implicit. Over one fluid step of 10 DEM sub-steps, 60 spheres (every third frozen)
 // in a random flow with hydrostatic pressure:
 //     fluid loses  -sum_c S_c V_c dt_f
 //   = particles gain  sum_p [m_eff (v_end - v_start) - (F_pres + m g) dt_f]
@@ -14,6 +15,9 @@
 // eps at the sphere, and each sub-step's mean velocity v_mean = u_eff - F / beta_eff with
 // beta_eff = beta (1 + c), u_eff = (u_f + c v_ref) / (1 + c) and F = m_eff dv / h - F_pres - m g
 // the drag that sub-step gave. Frozen spheres keep their velocity and count their steady drag.
+// The fluid-drag modes differ in what else S carries (the implicit mode's lumping term, whose
+// cell sum is zero) and in the smoothing, which conserves to its solver's tolerance (CG, rtol
+// 1e-12); measured: at most 1.3e-14 relative in every mode.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -27,16 +31,22 @@ namespace {
 using talus::coupling::SphereView;
 using talus::coupling::Vec3;
 
-using Combination = std::tuple<const char *, const char *, const char *>;
+// buoyancy, drag integration, displacement, fluid drag ("" = the default reaction, unsmoothed).
+using Combination = std::tuple<const char *, const char *, const char *, const char *>;
 
 class CouplingBalance : public ::testing::TestWithParam<Combination> {};
 
 TEST_P(CouplingBalance, FluidLossEqualsParticleGain) {
-  const auto [buoyancy, integration, displacement] = GetParam();
-  const std::string options = std::string("-drag_model di_felice -coupling_buoyancy ") +
-                              buoyancy + " -coupling_drag_integration " + integration +
-                              " -coupling_displacement " + displacement +
-                              " -coupling_virtual_mass_coefficient 0.5";
+  const auto [buoyancy, integration, displacement, fluid_drag] = GetParam();
+  const bool smoothed = *fluid_drag != '\0';
+  // Round-off.
+  const std::string options =
+      std::string("-drag_model di_felice -coupling_buoyancy ") + buoyancy +
+      " -coupling_drag_integration " + integration + " -coupling_displacement " + displacement +
+      " -coupling_virtual_mass_coefficient 0.5" +
+      (smoothed ? std::string(" -coupling_smoothing_length 0.02 -coupling_fluid_drag ") + fluid_drag
+                : std::string());
+  const PetscReal tolerance = 1e-12;
   talus::test::ExchangeScene s({10, 8, 6}, {0.10, 0.08, 0.06}, {true, false, false},
                                options.c_str());
   // A viscous liquid (response times ~3 ms) so that the explicit scheme takes h = 0.1 ms.
@@ -90,25 +100,39 @@ TEST_P(CouplingBalance, FluidLossEqualsParticleGain) {
       share += h * beta[p] * c * (v_ref[p] - v_mean);
     }
   }
-  ASSERT_EQ(s.exchange.exchange_fields(view, dt_f, s.source, s.coefficient), 0);
-  if (implicit) EXPECT_GT(share.norm(), 1e-6 * gain.norm());  // the term is really there
+  ASSERT_EQ(s.exchange.exchange_fields(view, dt_f, s.source, s.coefficient, s.velocity_local), 0);
+  if (implicit) {
+    EXPECT_GT(share.norm(), 1e-6 * gain.norm());  // the term is really there
+  }
   const Vec3 returned = gain - share;
   for (int c = 0; c < 3; ++c) {
     PetscScalar fluid;
     ASSERT_EQ(VecStrideSum(s.source, c, &fluid), 0);
-    EXPECT_NEAR(-fluid * s.layout.cell_volume() * dt_f, returned[c], 1e-12 * gain.norm())
+    EXPECT_NEAR(-fluid * s.layout.cell_volume() * dt_f, returned[c], tolerance * gain.norm())
         << "component " << c;
   }
+}
+
+std::string combination_name(const ::testing::TestParamInfo<Combination> &info) {
+  const std::string fluid_drag = std::get<3>(info.param);
+  return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param) + "_" +
+         std::get<2>(info.param) + "_displacement" +
+         (fluid_drag.empty() ? "" : "_" + fluid_drag + "_fluid_drag");
 }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryCombination, CouplingBalance,
     ::testing::Combine(::testing::Values("pressure_gradient", "archimedes", "none"),
                        ::testing::Values("explicit", "implicit", "exponential"),
-                       ::testing::Values("implicit", "explicit")),
-    [](const ::testing::TestParamInfo<Combination> &info) {
-      return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param) + "_" +
-             std::get<2>(info.param) + "_displacement";
-    });
+                       ::testing::Values("implicit", "explicit"), ::testing::Values("")),
+    combination_name);
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryFluidDrag, CouplingBalance,
+    ::testing::Combine(::testing::Values("pressure_gradient", "archimedes"),
+                       ::testing::Values("implicit", "exponential"),
+                       ::testing::Values("implicit", "explicit"),
+                       ::testing::Values("reaction", "reaction_local", "implicit")),
+    combination_name);
 
 }  // namespace
