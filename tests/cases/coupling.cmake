@@ -41,8 +41,9 @@ foreach(U 1e-3 3e-3 1e-2 3e-2)
                  LABELS verification CHECK CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
 endforeach()
 # Liquid-fluidised bed: fixed-bed runs at 0.3 and 0.6 u_mf (Wen & Yu) and a fluidised run at 1.5
-# u_mf; the check (on the last run) intersects the fixed-bed pressure drop with the bed weight:
-# u_mf within 15 % of Wen & Yu. About 30 s each.
+# u_mf; the check (on the last run): the in-bed pressure gradient against Ergun at the bed's own
+# porosity within 5 %, u_mf where it carries the bed's weight within 15 % of Wen & Yu and 5 % of
+# Ergun's, from the whole-bed drop within 20 %. About 18 s CPU each.
 foreach(U 2.4e-3 4.8e-3 12e-3)
   talus_add_case(NAME fluidised_bed_U${U} ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
                  -bc_zmin_velocity 0,0,${U} LABELS verification)
@@ -53,6 +54,26 @@ set_tests_properties(check.fluidised_bed PROPERTIES
                      ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_U12e-3"
                      LABELS verification
                      FIXTURES_REQUIRED "fluidised_bed_U2.4e-3;fluidised_bed_U4.8e-3;fluidised_bed_U12e-3")
+# The bed twice as tall (tall.opts: 2200 spheres, 36 cells): its unresolved ends weigh half as
+# much, and the whole-bed drop gives u_mf within 15 % of Wen & Yu too (besides the in-bed
+# references). About 40 s CPU each.
+foreach(U 2.4e-3 4.8e-3)
+  talus_add_case(NAME fluidised_bed_tall_U${U}
+                 ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                      -options_file ${_cpl}/fluidised-bed/tall.opts -bc_zmin_velocity 0,0,${U}
+                 LABELS verification)
+endforeach()
+add_test(NAME check.fluidised_bed_tall
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=CouplingCheck.TallFluidisedBed*)
+set_tests_properties(check.fluidised_bed_tall PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_tall_U4.8e-3"
+                     LABELS verification
+                     FIXTURES_REQUIRED "fluidised_bed_tall_U2.4e-3;fluidised_bed_tall_U4.8e-3")
+# In-bed probes outside the bed are refused at start-up.
+talus_add_failure_test(NAME fluidised_bed_layers_reversed
+                       ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                            -fluidised_bed_bed_layers 7,3
+                       MESSAGE "-fluidised_bed_bed_layers 7,3 must be two cell layers k0 < k1 between the distributor \\(layer 2\\) and the probe layer 21")
 # Momentum balance to round-off on 2 and 4 ranks while the bed is poured: bodies migrate between
 # ranks within fluid steps (the impulses are deposited before each migration).
 foreach(np 2 4)
