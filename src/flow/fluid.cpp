@@ -6,6 +6,7 @@
 #include "talus/core/log.hpp"
 #include "talus/core/options.hpp"
 #include "talus/flow/viscous.hpp"
+#include "talus/parallel/field_transfer.hpp"
 
 namespace talus::flow {
 
@@ -70,19 +71,19 @@ void add_advective_correction(const MomentumStencil &s, const View &div) {
 
 }  // namespace
 
-Fluid::~Fluid() {
+Fluid::~Fluid() { (void)destroy_fields(); }
+
+PetscErrorCode Fluid::destroy_fields() {
+  PetscFunctionBeginUser;
   for (int c = 0; c < 3; ++c) {
-    VecDestroy(&u_[c]);
-    VecDestroy(&u_local_[c]);
-    VecDestroy(&rhs_[c]);
-    VecDestroy(&rhs_old_[c]);
-    VecDestroy(&viscous_rhs_[c]);
+    for (Vec *v : {&u_[c], &u_local_[c], &rhs_[c], &rhs_old_[c], &viscous_rhs_[c]}) PetscCall(VecDestroy(v));
   }
   for (Vec *v : {&phi_, &rho_, &mu_, &nu_t_, &mu_eff_, &nu_, &div_, &poisson_rhs_, &rho_local_,
                  &mu_local_, &phi_local_, &eps_, &eps_old_, &eps_local_, &div_local_, &source_,
                  &source_local_, &drag_, &drag_local_, &phi_reference_})
-    VecDestroy(v);
-  DMDestroy(&vector_dm_);
+    PetscCall(VecDestroy(v));
+  PetscCall(DMDestroy(&vector_dm_));
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode Fluid::read_options() {
@@ -132,6 +133,14 @@ PetscErrorCode Fluid::setup(const grid::Grid &grid) {
   PetscCall(log::event("TurbEddyVisc", &turbulence_event_));
   PetscCall(log::event("FluidDiagnose", &diagnostics_event_));
 
+  PetscCall(create_fields());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Everything that lives on the grid's layout, at its initial value.
+PetscErrorCode Fluid::create_fields() {
+  const grid::Grid &grid = *grid_;
+  PetscFunctionBeginUser;
   for (int c = 0; c < 3; ++c) {
     DM dm = grid.face_dm(c);
     PetscCall(DMCreateGlobalVector(dm, &u_[c]));
@@ -180,6 +189,22 @@ PetscErrorCode Fluid::setup(const grid::Grid &grid) {
   if (implicit_viscous_) {
     PetscCall(viscous_solver_.setup(grid, predictor_faces_));
     for (int c = 0; c < 3; ++c) PetscCall(VecDuplicate(u_[c], &viscous_rhs_[c]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Fluid::repartition() {
+  PetscFunctionBeginUser;
+  // Keep the state's vectors (on the old layout) alive while the members are re-created.
+  const auto old = checkpoint_fields();
+  for (const auto &field : old) PetscCall(PetscObjectReference(reinterpret_cast<PetscObject>(field.second)));
+  PetscCall(destroy_fields());
+  PetscCall(create_fields());
+  const auto fresh = checkpoint_fields();
+  for (std::size_t k = 0; k < old.size(); ++k) {
+    Vec from = old[k].second;
+    PetscCall(parallel::transfer_field(from, fresh[k].second));
+    PetscCall(VecDestroy(&from));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -69,11 +69,18 @@ PetscErrorCode set_multigrid(KSP ksp, PetscInt levels) {
 
 }  // namespace
 
-PressureSolver::~PressureSolver() {
-  MatNullSpaceDestroy(&null_space_);
-  KSPDestroy(&ksp_);
-  MatDestroy(&A_);
-  DMDestroy(&dm_);
+PressureSolver::~PressureSolver() { (void)destroy(); }
+
+PetscErrorCode PressureSolver::destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(MatNullSpaceDestroy(&null_space_));
+  PetscCall(KSPDestroy(&ksp_));
+  PetscCall(MatDestroy(&A_));
+  PetscCall(DMDestroy(&dm_));
+  // The next update() assembles again, whatever the coefficients' stamps.
+  rho_stamp_ = eps_stamp_ = drag_stamp_ = VecStamp{};
+  drag_dt_ = -1.0;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode PressureSolver::setup(const grid::Grid &grid) {
@@ -81,6 +88,7 @@ PetscErrorCode PressureSolver::setup(const grid::Grid &grid) {
   PetscInt procs[3];
   const PetscInt *ranges[3];
   PetscFunctionBeginUser;
+  PetscCall(destroy());
   grid_ = &grid;
   PetscCall(log::event("FluidPressSetup", &setup_event_));
   PetscCall(log::event("FluidPressure", &solve_event_));

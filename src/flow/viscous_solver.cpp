@@ -17,16 +17,24 @@ bool inside(const Box &b, const Index &p) {
 
 }  // namespace
 
-ViscousSolver::~ViscousSolver() {
+ViscousSolver::~ViscousSolver() { (void)destroy(); }
+
+PetscErrorCode ViscousSolver::destroy() {
+  PetscFunctionBeginUser;
   for (int c = 0; c < 3; ++c) {
-    KSPDestroy(&ksp_[c]);
-    MatDestroy(&A_[c]);
-    DMDestroy(&dm_[c]);
+    PetscCall(KSPDestroy(&ksp_[c]));
+    PetscCall(MatDestroy(&A_[c]));
+    PetscCall(DMDestroy(&dm_[c]));
   }
+  // The next solve assembles again, whatever the coefficients' stamps.
+  stamps_ = {};
+  dt_ = -1.0;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode ViscousSolver::setup(const grid::Grid &grid, const std::array<Box, 3> &faces) {
   PetscFunctionBeginUser;
+  PetscCall(destroy());
   grid_ = &grid;
   faces_ = faces;
   PetscCall(log::event("FluidViscSetup", &setup_event_));

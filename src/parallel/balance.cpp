@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
+#include <string>
+
+#include <petscviewerhdf5.h>
 
 #include "talus/core/options.hpp"
 
@@ -74,8 +78,8 @@ PetscErrorCode read_balance_options(MPI_Comm comm, BalanceOptions *options) {
                       "Cost of one sphere relative to one fluid cell per step (from -log_view)",
                       options->sphere_cost, &options->sphere_cost, opt::NonNegative));
   PetscCall(opt::integer(PetscOptionsObject, "-dem_balance_interval",
-                         "Steps between imbalance checks during the run (DEM-only scenes); 0 = "
-                         "balance at set-up only",
+                         "Steps between imbalance checks during the run (logged; re-balanced above "
+                         "-dem_balance_threshold with an axis); 0 = balance at set-up only",
                          options->interval, &options->interval, 0));
   PetscCall(opt::real(PetscOptionsObject, "-dem_balance_threshold",
                       "Re-balance during the run when max/mean work per rank exceeds this",
@@ -149,20 +153,29 @@ PetscErrorCode print_report(const Decomposition &dec, const BalanceOptions &opti
 
 }  // namespace
 
+PetscErrorCode set_grid_ranges(grid::Grid &grid, Decomposition &dec, int axis,
+                               const std::vector<PetscInt> &ranges) {
+  PetscFunctionBeginUser;
+  PetscCheck(!dec.owns_dmda() && dec.dmda() == grid.cell_dm(), dec.comm(), PETSC_ERR_ARG_WRONGSTATE,
+             "set_grid_ranges() needs the decomposition set up from the grid's cell DMDA");
+  grid::Grid::OwnershipRanges all;
+  for (int d = 0; d < 3; ++d) all[d] = dec.ranges(d);
+  all[axis] = ranges;
+  const Vec3 origin = dec.origin(), length = dec.length();
+  PetscCall(grid.set_ownership_ranges(all));
+  PetscCall(dec.setup_from_dmda(grid.cell_dm(), origin, length));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode rebalance_grid(grid::Grid &grid, Decomposition &dec, const dem::ParticleStore &store,
                               const BalanceOptions &options, BalanceReport *report) {
   PetscFunctionBeginUser;
   if (options.axis < 0) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCheck(!dec.owns_dmda() && dec.dmda() == grid.cell_dm(), dec.comm(), PETSC_ERR_ARG_WRONGSTATE,
-             "rebalance_grid() needs the decomposition set up from the grid's cell DMDA");
   BalanceReport r;
-  grid::Grid::OwnershipRanges ranges;
-  for (int d = 0; d < 3; ++d) ranges[d] = dec.ranges(d);
+  std::vector<PetscInt> ranges;
   // The fluid stencils need two cells per rank along every axis (grid.hpp).
-  PetscCall(balanced_ranges(dec, store, options, &ranges[options.axis], &r, 2));
-  const Vec3 origin = dec.origin(), length = dec.length();
-  PetscCall(grid.set_ownership_ranges(ranges));
-  PetscCall(dec.setup_from_dmda(grid.cell_dm(), origin, length));
+  PetscCall(balanced_ranges(dec, store, options, &ranges, &r, 2));
+  PetscCall(set_grid_ranges(grid, dec, options.axis, ranges));
   PetscCall(print_report(dec, options, r, "fluid grid"));
   if (report) *report = r;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -195,19 +208,59 @@ PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode rebalance_during_run(Decomposition &dec, const dem::ParticleStore &store,
-                                    const BalanceOptions &options, PetscInt step, bool *changed) {
+PetscErrorCode balance_check(const Decomposition &dec, const dem::ParticleStore &store,
+                             const BalanceOptions &options, PetscInt step, bool *due,
+                             PetscReal *measured) {
   PetscFunctionBeginUser;
-  *changed = false;
-  if (options.axis < 0 || options.interval == 0 || dec.size() == 1 || step == 0 || step % options.interval != 0)
+  *due = false;
+  if (options.interval == 0 || dec.size() == 1 || step == 0 || step % options.interval != 0)
     PetscFunctionReturn(PETSC_SUCCESS);
   PetscReal imbalance;
   PetscCall(work_imbalance(dec, store, options.sphere_cost, &imbalance));
-  if (imbalance <= options.threshold) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(PetscPrintf(dec.comm(), "Step %" PetscInt_FMT ": work imbalance %.3f above -dem_balance_threshold %.3f, re-balancing\n",
-                        step, (double)imbalance, (double)options.threshold));
-  PetscCall(rebalance(dec, store, options));
-  *changed = true;
+  if (measured) *measured = imbalance;
+  *due = options.axis >= 0 && imbalance > options.threshold;
+  PetscCall(PetscPrintf(dec.comm(), "Step %" PetscInt_FMT ": work max/mean %.3f over %d ranks (sphere cost %.3g cells)%s\n",
+                        step, (double)imbalance, (int)dec.size(), (double)options.sphere_cost,
+                        *due ? ", above -dem_balance_threshold: re-balancing" : ""));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode rebalance_during_run(Decomposition &dec, const dem::ParticleStore &store,
+                                    const BalanceOptions &options, PetscInt step, bool *changed) {
+  PetscFunctionBeginUser;
+  PetscCall(balance_check(dec, store, options, step, changed));
+  if (*changed) PetscCall(rebalance(dec, store, options));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+constexpr const char *ranges_attribute = "balance_ranges";
+}  // namespace
+
+PetscErrorCode save_balance_ranges(PetscViewer hdf5, const char *group, const Decomposition &dec,
+                                   const BalanceOptions &options) {
+  PetscFunctionBeginUser;
+  if (options.axis < 0) PetscFunctionReturn(PETSC_SUCCESS);
+  std::string ranges;
+  for (PetscInt n : dec.ranges(options.axis)) ranges += std::to_string(n) + " ";
+  PetscCall(PetscViewerHDF5WriteAttribute(hdf5, group, ranges_attribute, PETSC_STRING, ranges.c_str()));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode load_balance_ranges(PetscViewer hdf5, const char *group, const Decomposition &dec,
+                                   const BalanceOptions &options, std::vector<PetscInt> *ranges) {
+  PetscBool has = PETSC_FALSE;
+  PetscFunctionBeginUser;
+  ranges->clear();
+  if (options.axis >= 0) PetscCall(PetscViewerHDF5HasAttribute(hdf5, group, ranges_attribute, &has));
+  if (!has) PetscFunctionReturn(PETSC_SUCCESS);
+  char *text = nullptr;
+  PetscCall(PetscViewerHDF5ReadAttribute(hdf5, group, ranges_attribute, PETSC_STRING, nullptr, &text));
+  std::istringstream in(text);
+  PetscCall(PetscFree(text));
+  for (PetscInt n; in >> n;) ranges->push_back(n);
+  // On another rank count the saved split does not apply.
+  if (ranges->size() != dec.ranges(options.axis).size()) ranges->clear();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

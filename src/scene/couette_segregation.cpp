@@ -21,7 +21,9 @@
 //     they pack, i.e. the bed height.
 //     The DEM runs on the fluid grid's decomposition with a halo of its own for this phase; the
 //     lid wall is taken out meanwhile. Every grain must end below the lid (else the run stops:
-//     fewer grains or a taller box).
+//     fewer grains or a taller box). The grid's even split of cells is not that of the bed's
+//     work: with -dem_balance_axis the grid takes ranges that follow it at this hand-off
+//     (CoupledBox, "Balance"; nothing of the liquid at rest is lost).
 //  2. The bed is measured (bed_statistics.hpp): surface z_s (half the bulk packing fraction),
 //     liquid height h_f = lid - z_s, Re = u_lid h_f / nu, Shields numbers of both sizes,
 //     printed and written to segregation_summary.json; -segregation_tracked coarse grains are
@@ -104,7 +106,7 @@ class CouetteSegregation final : public CoupledBox {
     PetscReal t;
     PetscFunctionBeginUser;
     PetscCall(CoupledBox::load_checkpoint(hdf5));
-    PetscCall(fluid_.cell_velocity(previous_velocity_));  // u^n of the next step's balance
+    PetscCall(create_balance_velocities());
     PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "deposition_seconds", PETSC_REAL, nullptr, &deposit_seconds_));
     PetscCall(io::checkpoint_time(hdf5, &t));
     PetscCall(open_series(t));
@@ -121,6 +123,8 @@ class CouetteSegregation final : public CoupledBox {
   }
 
  protected:
+  // A new split of the grid (load balance): the balance's velocities on the new layout.
+  PetscErrorCode repartition_case() override { return create_balance_velocities(); }
   PetscErrorCode setup_case() override {
     PetscFunctionBeginUser;
     PetscCall(read_options());
@@ -129,9 +133,7 @@ class CouetteSegregation final : public CoupledBox {
     PetscCall(profiles_.setup(ctx_.comm, lo.z(), lo.z() + l.z(), bins_, l.x() * l.y(), 2));
     checkpoint_profile_sums_.assign(profiles_.sum_words(), 0.0);
     // The liquid starts at rest: u^n of the first step's balance (stream_wise_balance).
-    PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &previous_velocity_));
-    PetscCall(VecDuplicate(previous_velocity_, &velocity_));
-    PetscCall(VecZeroEntries(previous_velocity_));
+    PetscCall(create_balance_velocities());
     // A restart takes the bed, its numbers and the samples from the checkpoint.
     if (ctx_.restarting) PetscFunctionReturn(PETSC_SUCCESS);
     PetscCall(deposit());
@@ -320,6 +322,18 @@ class CouetteSegregation final : public CoupledBox {
   }
 
   // Phase 1 (see the top of the file).
+  // The liquid's cell velocities for stream_wise_balance on the grid's current layout: u^n
+  // (of the next step's balance) from the fluid, and room for u^{n+1}.
+  PetscErrorCode create_balance_velocities() {
+    PetscFunctionBeginUser;
+    PetscCall(VecDestroy(&previous_velocity_));
+    PetscCall(VecDestroy(&velocity_));
+    PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &previous_velocity_));
+    PetscCall(VecDuplicate(previous_velocity_, &velocity_));
+    PetscCall(fluid_.cell_velocity(previous_velocity_));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
   PetscErrorCode deposit() {
     PetscFunctionBeginUser;
     auto &particles = dem_.particles();

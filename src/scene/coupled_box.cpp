@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "talus/core/log.hpp"
 #include "talus/core/options.hpp"
+#include "talus/parallel/balance.hpp"
 
 namespace talus::scene {
 
@@ -73,6 +75,7 @@ PetscErrorCode CoupledBox::initial_state() {
   PetscCall(log::stage("Fluid", &fluid_stage_));
   PetscCall(log::stage("DEM", &dem_stage_));
   PetscCall(log::stage("Coupling", &coupling_stage_));
+  PetscCall(log::event("CplRepartition", &repartition_event_));
   PetscCheck(!fluid_.variable_density(), comm, PETSC_ERR_USER_INPUT,
              "The coupled scenes take one fluid of uniform density (-fluid_rho); the density "
              "varies in space here");
@@ -111,21 +114,18 @@ PetscErrorCode CoupledBox::initial_state() {
   PetscCall(removal_.setup(comm, insertion_.sizes(), domain, ctx_.output_dir));
 
   // Coupling on the fluid's cells.
-  PetscCall(coupling::CellLayout::create(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
-                                         &layout_));
   PetscCall(coupling_.set_from_options(comm));
-  PetscCall(coupling_.setup(layout_));
-  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &fluid_fraction_));
-  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &coefficient_));
-  PetscCall(DMCreateLocalVector(grid_.cell_dm(), &pressure_local_));
-  PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &source_));
-  PetscCall(DMCreateLocalVector(coupling_.vector_dm(), &velocity_local_));
-  PetscCall(PetscObjectSetName((PetscObject)fluid_fraction_, "fluid_fraction"));
+  PetscCall(create_coupling_fields());
+  PetscCall(parallel::read_balance_options(comm, &balance_options_));
 
   PetscCall(setup_case());
   // Batches due at t = 0 belong to the initial state: inserted in one fluid step they would
   // push their volume of liquid away within that step (VANS continuity, d(eps)/dt).
   PetscCall(insertion_.step(&particles, 0.0, PETSC_SMALL * ctx_.dt_max));
+  // The bodies are placed (a case like the Couette bed deposited them on the grid's even split
+  // of cells): the split of the run follows their work. A restart takes the checkpoint's split
+  // instead (load_checkpoint), as its bodies are not here yet.
+  if (!ctx_.restarting) PetscCall(balance_at_setup());
 
   PetscCall(dem_exchange_.setup(decomposition_));
   PetscCall(parallel::initial_rebuild(dem_, dem_exchange_, 0));
@@ -135,6 +135,59 @@ PetscErrorCode CoupledBox::initial_state() {
   PetscCall(coupling_writer_.setup(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
                                    ctx_.output_dir, "coupling"));
   PetscCall(particle_writer_.setup(comm, ctx_.output_dir));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::create_coupling_fields() {
+  PetscFunctionBeginUser;
+  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_})
+    PetscCall(VecDestroy(v));
+  PetscCall(coupling::CellLayout::create(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
+                                         &layout_));
+  PetscCall(coupling_.setup(layout_));
+  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &fluid_fraction_));
+  PetscCall(DMCreateGlobalVector(grid_.cell_dm(), &coefficient_));
+  PetscCall(DMCreateLocalVector(grid_.cell_dm(), &pressure_local_));
+  PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &source_));
+  PetscCall(DMCreateLocalVector(coupling_.vector_dm(), &velocity_local_));
+  PetscCall(PetscObjectSetName((PetscObject)fluid_fraction_, "fluid_fraction"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::repartition() {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(repartition_event_, 0, 0, 0, 0));
+  PetscCall(repartition_fluid());
+  PetscCall(create_coupling_fields());
+  // The coupling samples the last update's fluid fraction (eps^{n+1}, which the fluid holds)
+  // until the next update, as after a restart; the source and coefficient are made anew by
+  // the next step before anything reads them.
+  PetscCall(VecCopy(fluid_.fluid_fraction(), fluid_fraction_));
+  PetscCall(coupling_.restore_fluid_fraction(fluid_fraction_));
+  PetscCall(repartition_case());
+  PetscCall(PetscLogEventEnd(repartition_event_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::balance_at_setup() {
+  PetscFunctionBeginUser;
+  if (balance_options_.axis >= 0 && decomposition_.size() > 1) {
+    PetscCall(parallel::rebalance_grid(grid_, decomposition_, dem_.particles(), balance_options_));
+    PetscCall(repartition());
+  }
+  PetscCall(parallel::work_imbalance(decomposition_, dem_.particles(), balance_options_.sphere_cost, &work_imbalance_));
+  // Which axes are split, and where (cells per rank), so a user sees what to balance along.
+  std::string split;
+  for (int d = 0; d < 3; ++d) {
+    split += std::string(d ? ", " : "") + char('x' + d) + ":";
+    for (PetscInt n : decomposition_.ranges(d)) split += " " + std::to_string(n);
+  }
+  PetscCall(PetscPrintf(ctx_.comm,
+                        "Work max/mean at set-up over %d ranks (sphere cost %.3g cells): %.3f; "
+                        "cells per rank %s%s\n",
+                        (int)decomposition_.size(), (double)balance_options_.sphere_cost,
+                        (double)work_imbalance_, split.c_str(),
+                        balance_options_.axis < 0 ? " (-dem_balance_axis none: the grid's split)" : ""));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -269,6 +322,16 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   PetscCall(insertion_.step(&particles, t, dt));
   PetscCall(dem::check_body_count(ctx_.comm, particles, insertion_.inserted() + placed_,
                                   removal_.removed(), t));
+  // Every -dem_balance_interval steps: the imbalance in the log, and a new split of the grid
+  // when it is too high; the rebuild below then migrates the bodies to it.
+  bool due;
+  PetscCall(parallel::balance_check(decomposition_, particles, balance_options_, steps_, &due, &work_imbalance_));
+  if (due) {
+    PetscCall(parallel::rebalance_grid(grid_, decomposition_, particles, balance_options_));
+    PetscCall(repartition());
+    // The column holds measurements only (work_imbalance), the same as a run without an axis.
+    PetscCall(parallel::work_imbalance(decomposition_, particles, balance_options_.sphere_cost, &work_imbalance_));
+  }
   dem_exchange_.set_skin(dem_.skin());
   PetscCall(dem_exchange_.rebuild(particles, &dem_.contact_history(), steps_));
   PetscCall(PetscLogStagePop());
@@ -338,7 +401,8 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
 std::vector<std::string> CoupledBox::series_columns() const {
   auto columns = FluidBox::series_columns();
   for (const char *c : {"bodies", "particle_ke", "phi_max", "substeps", "drag_x", "drag_y",
-                        "drag_z", "balance", "fluid_force_x", "fluid_force_y", "fluid_force_z"})
+                        "drag_z", "balance", "fluid_force_x", "fluid_force_y", "fluid_force_z",
+                        "work_imbalance"})
     columns.push_back(c);
   for (const auto &c : case_columns()) columns.push_back(c);
   return columns;
@@ -353,7 +417,7 @@ PetscErrorCode CoupledBox::series_values(std::vector<PetscReal> *values) {
   const PetscReal bodies = static_cast<PetscReal>(body_count());
   for (PetscReal v : {bodies, ke, phi_max_, static_cast<PetscReal>(substeps_), drag_.x(),
                       drag_.y(), drag_.z(), balance_, fluid_force_.x(), fluid_force_.y(),
-                      fluid_force_.z()})
+                      fluid_force_.z(), work_imbalance_})
     values->push_back(v);
   PetscCall(case_values(&more));
   values->insert(values->end(), more.begin(), more.end());
@@ -394,7 +458,7 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
   PetscCall(FluidBox::save_checkpoint(hdf5));
   std::vector<PetscReal> counters{static_cast<PetscReal>(placed_),
                                   static_cast<PetscReal>(eps_bodies_),
-                                  static_cast<PetscReal>(steps_)};
+                                  static_cast<PetscReal>(steps_), work_imbalance_};
   const std::vector<PetscReal> more = case_counters();
   counters.insert(counters.end(), more.begin(), more.end());
   // This rank's words: the coupling's (their number first), then the case's.
@@ -403,13 +467,22 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
   const std::vector<PetscReal> case_words = case_rank_words();
   words.insert(words.end(), case_words.begin(), case_words.end());
   PetscCall(parallel::save_dem(hdf5, dem_state(), counters, words));
+  PetscCall(parallel::save_balance_ranges(hdf5, "/dem", decomposition_, balance_options_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
-  constexpr std::size_t own = 3;  // placed_, eps_bodies_, steps_
+  constexpr std::size_t own = 4;  // placed_, eps_bodies_, steps_, work_imbalance_
   std::vector<PetscReal> counters, words;
+  std::vector<PetscInt> ranges;
   PetscFunctionBeginUser;
+  // The split the checkpoint's run had (re-balanced during the run: another than the set-up's),
+  // before the fields and the bodies come back, so they return to the ranks that saved them.
+  PetscCall(parallel::load_balance_ranges(hdf5, "/dem", decomposition_, balance_options_, &ranges));
+  if (!ranges.empty()) {
+    PetscCall(parallel::set_grid_ranges(grid_, decomposition_, balance_options_.axis, ranges));
+    PetscCall(repartition());
+  }
   PetscCall(FluidBox::load_checkpoint(hdf5));
   PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
                                &counters, &words));
@@ -423,6 +496,7 @@ PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
   placed_ = static_cast<PetscInt>(counters[0]);
   eps_bodies_ = static_cast<PetscInt>(counters[1]);
   steps_ = static_cast<PetscInt>(counters[2]);
+  work_imbalance_ = counters[3];
   PetscCall(restore_case_counters(std::span<const PetscReal>(counters).subspan(own)));
   PetscCall(restore_case_rank_words(same_ranks ? all.subspan(1 + coupling_words) : all, same_ranks));
   // The fluid holds the last update's fluid fraction, eps^{n+1}: the coupling takes it back.

@@ -20,6 +20,17 @@ PetscErrorCode FluidBox::setup(const RunContext &ctx) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FluidBox::repartition_fluid() {
+  PetscFunctionBeginUser;
+  PetscCall(fluid_.repartition());
+  // Made after initial_state(): absent when a coupled scene balances at set-up.
+  if (cell_velocity_) {
+    PetscCall(VecDestroy(&cell_velocity_));
+    PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &cell_velocity_));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidBox::stable_step(StepLimit *limit) {
   PetscFunctionBeginUser;
   PetscCall(fluid_.stable_step(&limit->dt, &limit->reason));

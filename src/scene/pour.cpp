@@ -53,7 +53,6 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
-#include <sstream>
 
 #include <sys/resource.h>
 
@@ -259,29 +258,15 @@ class PourScene final : public Scene {
   PetscErrorCode save_checkpoint(PetscViewer hdf5) override {
     PetscFunctionBeginUser;
     PetscCall(parallel::save_dem(hdf5, dem_state(), {{static_cast<PetscReal>(steps_)}}));
-    if (balance_.axis >= 0) {
-      std::string ranges;
-      for (PetscInt n : decomposition_.ranges(balance_.axis)) ranges += std::to_string(n) + " ";
-      PetscCall(PetscViewerHDF5WriteAttribute(hdf5, "/dem", "balance_ranges", PETSC_STRING, ranges.c_str()));
-    }
+    PetscCall(parallel::save_balance_ranges(hdf5, "/dem", decomposition_, balance_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode load_checkpoint(PetscViewer hdf5) override {
     std::vector<PetscReal> counters;
-    PetscBool has = PETSC_FALSE;
+    std::vector<PetscInt> ranges;
     PetscFunctionBeginUser;
-    if (balance_.axis >= 0) PetscCall(PetscViewerHDF5HasAttribute(hdf5, "/dem", "balance_ranges", &has));
-    if (has) {
-      char *text = nullptr;
-      PetscCall(PetscViewerHDF5ReadAttribute(hdf5, "/dem", "balance_ranges", PETSC_STRING, nullptr, &text));
-      std::istringstream in(text);
-      PetscCall(PetscFree(text));
-      std::vector<PetscInt> ranges;
-      for (PetscInt n; in >> n;) ranges.push_back(n);
-      // On another rank count the set-up's balance stands (the bodies migrate to it).
-      if (ranges.size() == decomposition_.ranges(balance_.axis).size())
-        PetscCall(parallel::set_ranges(decomposition_, balance_.axis, ranges));
-    }
+    PetscCall(parallel::load_balance_ranges(hdf5, "/dem", decomposition_, balance_, &ranges));
+    if (!ranges.empty()) PetscCall(parallel::set_ranges(decomposition_, balance_.axis, ranges));
     PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), 1, &counters));
     steps_ = static_cast<PetscInt>(counters[0]);
     PetscFunctionReturn(PETSC_SUCCESS);

@@ -190,3 +190,63 @@ talus_parallel_check(NAME parallel_pour_rebalance_restart FILTER ParallelPourChe
 talus_add_failure_test(NAME dem_balance_threshold_below_one
                        ARGS ${_pour_small} -dem_balance_axis x -dem_balance_interval 10 -dem_balance_threshold 0.9
                        MESSAGE "-dem_balance_threshold")
+
+# A coupled run re-balanced during the run (src/scene/coupled_box.cpp, "Balance";
+# tests/verification/coupled_balance_check.cpp): 200 spheres dropped at t = 10 ms into the upper
+# half of the liquid-fluidised bed (4 x 4 x 24 cells, split along z), to t = 40 ms (21 adaptive
+# steps), the work per rank measured every 10 steps. Against the run without -dem_balance_axis:
+#  - same: the split chosen from the cells alone (sphere cost 1e-6) is the even one it has, so
+#    the grid, fluid, coupling and layout re-created at set-up and at steps 10 and 20 (fields
+#    moved through the natural order, bodies migrated) must give the same run bit for bit
+#    (RestartCheck.BitIdentical: every CSV and the final checkpoint's fluid and particle
+#    datasets; it does);
+#  - balanced: sphere cost 20, the split follows the spheres at steps 10 and 20 (measured work
+#    max/mean at step 10 on 2 ranks 1.912 on the even split -> 1.053; on 3 ranks 1.58 -> 1.11),
+#    the body count equal at every step, and the fluid and particle kinetic energies and the
+#    fluid force within 1e-8 relative + 3 times the scatter of the un-balanced runs on 2 and 3
+#    ranks (RestartCheck.OtherRanks with TALUS_SCATTER). Not 1e-8 alone: this bed amplifies the
+#    rounding of any other partition. The un-balanced runs on 2 and 3 ranks already differ by
+#    1.2e-2 in the fluid kinetic energy one step after the drop (particle energy and fluid force
+#    still 1e-9), and by up to 1.4e-2 / 5.1e-3 / 8.7e-3 (fluid KE / particle KE / fluid force z)
+#    over the run; the re-balanced run differs from its un-balanced one by at most 2.0e-2 /
+#    4.2e-3 / 1.0e-2 on 2 ranks and 2.9e-2 / 5.2e-3 / 6.1e-3 on 3 (measured), and by nothing
+#    before the first re-balance.
+set(_coupled_bed -options_file ${TALUS_DIR}/cases/verification/fluidised-bed/fluidised_bed.opts
+    -dem_insert_count 200 -dem_insert_start 0.01 -dem_insert_box 0,0,0.026,0.008,0.008,0.047
+    -t_final 0.04 -fluidised_bed_average_from 0 -progress_interval 100000
+    -checkpoint_interval 0.04 -dem_balance_interval 10)
+foreach(np 2 3)
+  set(out ${TALUS_TEST_OUTPUT}/coupled_rebalance.np${np})
+  talus_parallel_run(NAME coupled_rebalance_plain.np${np} NP ${np} OUT ${out}/plain
+                     ARGS ${_coupled_bed} -dem_balance_sphere_cost 20)
+  talus_parallel_run(NAME coupled_rebalance_plain_cells.np${np} NP ${np} OUT ${out}/plain_cells
+                     ARGS ${_coupled_bed} -dem_balance_sphere_cost 1e-6)
+  talus_parallel_run(NAME coupled_rebalance_same.np${np} NP ${np} OUT ${out}/same
+                     ARGS ${_coupled_bed} -dem_balance_sphere_cost 1e-6 -dem_balance_axis z
+                          -dem_balance_threshold 1)
+  talus_parallel_check(NAME coupled_rebalance_same.np${np} FILTER RestartCheck.BitIdentical
+                       OUT ${out}/same REFERENCE ${out}/plain_cells
+                       REQUIRES coupled_rebalance_plain_cells.np${np} coupled_rebalance_same.np${np})
+  talus_parallel_run(NAME coupled_rebalance.np${np} NP ${np} OUT ${out}/balanced
+                     ARGS ${_coupled_bed} -dem_balance_sphere_cost 20 -dem_balance_axis z
+                          -dem_balance_threshold 1.05)
+endforeach()
+foreach(pair "2;3" "3;2")
+  list(GET pair 0 np)
+  list(GET pair 1 other)
+  set(out ${TALUS_TEST_OUTPUT}/coupled_rebalance.np${np})
+  talus_parallel_check(NAME coupled_rebalance.np${np}
+                       FILTER RestartCheck.OtherRanks:CoupledBalanceCheck.LowersTheImbalance
+                       OUT ${out}/balanced REFERENCE ${out}/plain
+                       REQUIRES coupled_rebalance_plain.np${np} coupled_rebalance.np${np}
+                                coupled_rebalance_plain.np${other}
+                       ENV TALUS_SCATTER=${TALUS_TEST_OUTPUT}/coupled_rebalance.np${other}/plain)
+endforeach()
+# A bad balance option in a coupled scene stops the run at start-up naming option, value and
+# the valid ones.
+talus_add_failure_test(NAME coupled_balance_axis_unknown NP 2
+                       ARGS ${_coupled_bed} -dem_balance_axis w
+                       MESSAGE "Option -dem_balance_axis = .w. is not a valid choice; valid values: none, x, y, z")
+talus_add_failure_test(NAME coupled_balance_interval_negative NP 2
+                       ARGS ${_coupled_bed} -dem_balance_interval -5
+                       MESSAGE "Option -dem_balance_interval = -5 is out of range: it must be in \\[0, ")

@@ -115,6 +115,15 @@ class Fluid {
 
   // Reads the options above and creates the fields: rest, uniform -fluid_rho and -fluid_mu.
   PetscErrorCode setup(const grid::Grid &grid);
+  // Collective. After the grid re-created its DMDAs with new ownership ranges
+  // (Grid::set_ownership_ranges: the load balance of a coupled scene, parallel/balance.hpp):
+  // re-creates every field, the pressure and viscous solvers (their matrices are assembled
+  // again at the next step) and vector_dm() on the new layout, and moves the state a checkpoint
+  // holds (the fields of "Checkpoint" below) over unchanged (parallel::transfer_field); the
+  // scratch fields are recomputed by every step. Vecs of the old vector_dm() held elsewhere keep
+  // the old layout. Covered by tests/mpi/parallel_balance_test.cpp
+  // (FluidRepartition.StepAfterMoveMatchesStepWithout).
+  PetscErrorCode repartition();
   // Sets component c on its faces from f(c, x) (initial conditions), or a cell field.
   PetscErrorCode set_velocity(const std::function<PetscReal(int, const grid::Vec3 &)> &f);
   PetscErrorCode set_cell_field(Vec field, const std::function<PetscReal(const grid::Vec3 &)> &f);
@@ -171,6 +180,8 @@ class Fluid {
 
  private:
   PetscErrorCode read_options();
+  PetscErrorCode create_fields();   // every Vec, DM and solver on the grid's layout
+  PetscErrorCode destroy_fields();  // ... and their destruction
   // The boundary faces (Grid::set_boundary_faces), with an inflow's velocity made superficial.
   PetscErrorCode set_boundary_faces();
   PetscErrorCode compute_rhs();  // F^n into rhs_

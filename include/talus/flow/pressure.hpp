@@ -74,6 +74,8 @@ class PressureSolver {
   PressureSolver &operator=(const PressureSolver &) = delete;
   ~PressureSolver();
 
+  // Creates the DMDA, matrix and KSP on the grid's layout; called again (the grid re-created
+  // its DMDAs: Fluid::repartition), it first destroys those of the previous call.
   PetscErrorCode setup(const grid::Grid &grid);
   // Rebuilds the operator if one of the coefficients changed since the last call.
   PetscErrorCode update(const PoissonCoefficients &coefficients);
@@ -87,6 +89,7 @@ class PressureSolver {
 
  private:
   PetscErrorCode assemble(const PoissonCoefficients &coefficients);
+  PetscErrorCode destroy();
 
   const grid::Grid *grid_ = nullptr;
   DM dm_ = nullptr;  // star stencil, width 1, same layout as the cell DMDA

@@ -44,7 +44,8 @@ class ViscousSolver {
   ViscousSolver &operator=(const ViscousSolver &) = delete;
   ~ViscousSolver();
 
-  // `faces`: the predictor faces of each component (empty for an inactive one).
+  // `faces`: the predictor faces of each component (empty for an inactive one). Called again
+  // (the grid re-created its DMDAs: Fluid::repartition), it first destroys the previous call's.
   PetscErrorCode setup(const grid::Grid &grid, const std::array<Box, 3> &faces);
   // Adds dt [(1 - theta) L u^n + theta (the known boundary part of L)] to rhs on the faces of
   // component c; u and mu are ghosted (velocity_to_local, zero-gradient mu_eff).
@@ -61,6 +62,7 @@ class ViscousSolver {
   template <class Entry, class Face, class Wall>
   void visit_row(int c, const Index &p, const View &mu, Entry entry, Face face, Wall wall) const;
   PetscErrorCode assemble(int c, const View &mu, const FaceCoefficients &face);
+  PetscErrorCode destroy();
 
   const grid::Grid *grid_ = nullptr;
   std::array<Box, 3> faces_{};

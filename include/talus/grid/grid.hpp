@@ -82,9 +82,9 @@ class Grid {
   PetscErrorCode setup(MPI_Comm comm);
   // Cells per rank along each axis (what DMDASetOwnershipRanges takes; an empty vector lets
   // PETSc split that axis). Re-creates the DMDAs with these ranges, e.g. the load-balanced ones
-  // of parallel::rebalance_grid (include/talus/parallel/balance.hpp). Call before creating any
-  // field Vec: vectors made earlier keep the old layout. Covered by
-  // tests/mpi/parallel_balance_test.cpp.
+  // of parallel::rebalance_grid (include/talus/parallel/balance.hpp). Vectors made earlier keep
+  // the old layout: move them (flow::Fluid::repartition, parallel::transfer_field). Covered by
+  // tests/mpi/parallel_balance_test.cpp and tests/mpi/parallel_repartition_test.cpp.
   using OwnershipRanges = std::array<std::vector<PetscInt>, 3>;
   PetscErrorCode set_ownership_ranges(const OwnershipRanges &ranges);
 

@@ -11,27 +11,36 @@
 // other axes keep their split.
 //
 // Use: a DEM-only scene calls rebalance() (it recreates the decomposition's own DMDA), then
-// migrate(). A CFD-DEM scene builds its Decomposition from the grid's cell DMDA, inserts its
-// bodies, and calls rebalance_grid() before it creates any fluid field: the grid re-creates
-// its DMDAs with the balanced ranges (grid::Grid::set_ownership_ranges, DMDASetOwnershipRanges)
-// and the decomposition follows the new cell DMDA; then migrate() (or DemExchange::rebuild).
-// Both report the imbalance before and after with PetscPrintf.
+// migrate(). A CFD-DEM scene (scene::CoupledBox, include/talus/scene/coupled_box.hpp) builds its
+// Decomposition from the grid's cell DMDA and calls rebalance_grid() once its bodies are placed
+// (for the Couette bed: after the deposition) and during the run: the grid re-creates its DMDAs
+// with the balanced ranges (grid::Grid::set_ownership_ranges, DMDASetOwnershipRanges) and the
+// decomposition follows the new cell DMDA; the scene then moves its fields to the new layout
+// (flow::Fluid::repartition, parallel::transfer_field) and migrates the bodies
+// (DemExchange::rebuild). Both report the imbalance before and after with PetscPrintf.
 //
-// During a run (DEM-only scenes, rebalance_during_run): every -dem_balance_interval steps the
-// imbalance is measured (one reduction of the sphere histogram) and, above
-// -dem_balance_threshold, the DMDA is re-created with balanced ranges (before/after in the log);
-// the caller then migrates the bodies (DemExchange::rebuild). A body's state travels whole, so
-// counts and momentum are kept and the trajectory changes only by the rounding of the new
-// partition's sums (tests/cases/parallel.cmake, parallel_pour_rebalance).
+// During a run (balance_check): every -dem_balance_interval steps the imbalance is measured
+// (one reduction of the sphere histogram) and logged; with an axis and above
+// -dem_balance_threshold the ranges are chosen again (rebalance_during_run for DEM-only scenes,
+// rebalance_grid for coupled ones; before/after in the log). A body's state travels whole and a
+// field's values move unchanged, so counts and momentum are kept and the trajectory changes
+// only by the rounding of the new partition's sums (tests/cases/parallel.cmake,
+// parallel_pour_rebalance and coupled_rebalance).
+// Checkpoints keep the ranges along the axis (save_balance_ranges); a restart on the same rank
+// count takes them back before the bodies and fields (load_balance_ranges).
 //
 // Options (read_balance_options):
 //   -dem_balance_axis none|x|y|z   axis along which ranges follow the work (default none)
 //   -dem_balance_sphere_cost c     cost of a sphere relative to a fluid cell, >= 0 (default 1)
-//   -dem_balance_interval N        steps between imbalance checks during the run (default 0:
-//                                  balance at set-up only)
+//   -dem_balance_interval N        steps between imbalance checks during the run, >= 0; each
+//                                  check is logged, also without an axis (default 0: balance at
+//                                  set-up only)
 //   -dem_balance_threshold r       re-balance when max/mean work exceeds r >= 1 (default 1.1)
-// Covered by tests/mpi/parallel_balance_test.cpp (DEM-only and fluid-grid decompositions).
+// Covered by tests/mpi/parallel_balance_test.cpp (DEM-only and fluid-grid decompositions) and
+// tests/cases/parallel.cmake (coupled_rebalance: a coupled run re-balanced mid-run).
 #pragma once
+#include <petscviewer.h>
+
 #include <vector>
 
 #include "talus/dem/particles.hpp"
@@ -73,18 +82,39 @@ PetscErrorCode set_ranges(Decomposition &decomposition, int axis, const std::vec
 PetscErrorCode rebalance(Decomposition &decomposition, const dem::ParticleStore &store,
                          const BalanceOptions &options, BalanceReport *report = nullptr);
 
-// Collective. DEM-only decompositions, called once per step with the step count: every
-// options.interval steps, re-balances (rebalance) when the imbalance exceeds options.threshold.
-// *changed is true when it did (the same on every rank): migrate the bodies then.
+// Collective, called once per step with the step count: every options.interval steps (never
+// on one rank) measures max/mean work, logs it and puts it in *measured (if given; untouched
+// on other steps); *due is true (on every rank) when options has an axis and the imbalance
+// exceeds options.threshold.
+PetscErrorCode balance_check(const Decomposition &decomposition, const dem::ParticleStore &store,
+                             const BalanceOptions &options, PetscInt step, bool *due,
+                             PetscReal *measured = nullptr);
+
+// Collective. DEM-only decompositions: balance_check, and rebalance() when due. *changed is
+// true when it did (the same on every rank): migrate the bodies then.
 PetscErrorCode rebalance_during_run(Decomposition &decomposition, const dem::ParticleStore &store,
                                     const BalanceOptions &options, PetscInt step, bool *changed);
 
 // Collective. CFD-DEM scenes: `decomposition` was set up from grid.cell_dm(); the grid takes
-// balanced ranges along options.axis (other axes keep their split) and the decomposition is
-// set up again from the new cell DMDA. Prints the imbalance before and after. Call before any
-// field Vec of the grid exists, and migrate afterwards.
+// `ranges` along `axis` (other axes keep their split) and the decomposition is set up again
+// from the new cell DMDA. Vecs made earlier keep the old layout: move them
+// (flow::Fluid::repartition, transfer_field), and migrate the bodies afterwards.
+PetscErrorCode set_grid_ranges(grid::Grid &grid, Decomposition &decomposition, int axis,
+                               const std::vector<PetscInt> &ranges);
+
+// Collective. CFD-DEM scenes: set_grid_ranges with the balanced ranges along options.axis
+// (at least two cells per rank, what the fluid stencils need); prints the imbalance before and
+// after. Nothing happens without an axis.
 PetscErrorCode rebalance_grid(grid::Grid &grid, Decomposition &decomposition,
                               const dem::ParticleStore &store, const BalanceOptions &options,
                               BalanceReport *report = nullptr);
+
+// Collective. Checkpoints: the ranges along options.axis as attribute balance_ranges of
+// `group` (nothing without an axis); load gives them back, or none (empty) when the file has
+// none or another number of ranks wrote it (the set-up's split then stands).
+PetscErrorCode save_balance_ranges(PetscViewer hdf5, const char *group, const Decomposition &decomposition,
+                                   const BalanceOptions &options);
+PetscErrorCode load_balance_ranges(PetscViewer hdf5, const char *group, const Decomposition &decomposition,
+                                   const BalanceOptions &options, std::vector<PetscInt> *ranges);
 
 }  // namespace talus::parallel

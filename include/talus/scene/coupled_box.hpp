@@ -35,16 +35,29 @@
 // Time-series columns: the FluidBox columns, then bodies, particle_ke (J), phi_max (largest
 // cell solid fraction), substeps, drag_x/y/z (drag force on all particles, step mean, N),
 // balance (|fluid momentum gained + particle drag impulse| / |impulse|: round-off),
-// fluid_force_x/y/z (every fluid force on all particles, drag and buoyancy, step mean, N), then
-// the case's columns. Progress: CFL, Poisson iterations, bodies, sub-steps. Snapshots:
+// fluid_force_x/y/z (every fluid force on all particles, drag and buoyancy, step mean, N),
+// work_imbalance (max/mean work per rank of the split in use, measured at set-up and every
+// -dem_balance_interval steps: see Balance), then the case's columns. Progress: CFL, Poisson iterations, bodies, sub-steps. Snapshots:
 // fields.xmf (FluidBox), coupling.xmf (fluid_fraction, momentum_source, drag_coefficient),
 // spheres.xmf and bodies.xmf. Checkpoints: the fluid (FluidBox, /flow), the DEM state
 // (parallel/dem_checkpoint.hpp, /dem) with the box's counters (bodies placed, the body count of
-// the last fluid-fraction update, steps) and the case's (case_counters), and per rank the
+// the last fluid-fraction update, steps, the last work imbalance) and the case's (case_counters),
+// the ownership ranges along -dem_balance_axis, and per rank the
 // coupling's table of the last step's mean sphere velocities (MomentumExchange::
 // mean_velocity_words); on restart the coupling's fluid fraction is the checkpointed eps^{n+1},
 // so a continued run on the same rank count is bit-identical (tests/cases/restart.cmake). Log stages
 // Fluid, DEM, Coupling around the parts of a step.
+//
+// Balance (include/talus/parallel/balance.hpp; -dem_balance_axis, -dem_balance_sphere_cost,
+// -dem_balance_interval, -dem_balance_threshold): once setup_case() placed the bodies, the work
+// per rank (cells + sphere_cost * spheres) is logged, and with an axis the grid's ownership
+// ranges follow it (the Couette bed: the deposited grains sit at the bottom, so a split along z
+// leaves the top rank with liquid only). Every -dem_balance_interval steps it is measured again
+// and logged, and above the threshold the grid is split anew: the fluid's state moves to the new
+// layout unchanged (flow::Fluid::repartition), the coupling and the case's fields are re-created
+// (repartition_case), the bodies migrate. Counts and momentum are kept; the run differs from an
+// un-balanced one by rounding (tests/cases/parallel.cmake, coupled_rebalance). A checkpoint
+// keeps the split (restart on the same rank count).
 //
 // How a scene derives from it (src/scene/<name>.cpp, one line in scene_list.def):
 //   class MyBed final : public CoupledBox {
@@ -78,6 +91,7 @@
 #include "talus/dem/output.hpp"
 #include "talus/dem/removal.hpp"
 #include "talus/dem/system.hpp"
+#include "talus/parallel/balance.hpp"
 #include "talus/parallel/decomposition.hpp"
 #include "talus/parallel/dem_checkpoint.hpp"
 #include "talus/parallel/dem_exchange.hpp"
@@ -119,6 +133,10 @@ class CoupledBox : public FluidBox {
   virtual PetscErrorCode restore_case_rank_words(std::span<const PetscReal> words, bool same_ranks) {
     return PETSC_SUCCESS;
   }
+  // The grid's layout changed (load balance, see "Balance" above): re-create the case's own
+  // Vecs of the grid's DMDAs, keeping what they hold between steps. The fluid's fields and
+  // the box's are on the new layout already; the bodies migrate after this.
+  virtual PetscErrorCode repartition_case() { return PETSC_SUCCESS; }
 
   // Helpers for cases.
   PetscMPIInt rank() const { return decomposition_.rank(); }
@@ -154,6 +172,15 @@ class CoupledBox : public FluidBox {
   // FluidBox's initial-state hook: builds the DEM side and the coupling, then setup_case().
   PetscErrorCode initial_state() final;
   PetscErrorCode read_options();
+  // The coupling's layout (CellLayout, MomentumExchange::setup) and the box's Vecs on the
+  // grid's current DMDAs (the old ones destroyed).
+  PetscErrorCode create_coupling_fields();
+  // After the grid took new ownership ranges: the fluid (FluidBox::repartition_fluid), the
+  // coupling and the case (repartition_case) on the new layout.
+  PetscErrorCode repartition();
+  // Once the bodies are placed: rebalance_grid and repartition with -dem_balance_axis, else
+  // the imbalance in the log.
+  PetscErrorCode balance_at_setup();
   PetscErrorCode add_box_walls(int wall_material);
   PetscErrorCode connect_dem();
   PetscErrorCode sample(const coupling::SphereView &view);
@@ -179,6 +206,9 @@ class CoupledBox : public FluidBox {
   PetscReal phi_max_ = 0.0, balance_ = 0.0;
   dem::Vec3 drag_ = dem::Vec3::Zero(), fluid_force_ = dem::Vec3::Zero();
   PetscLogStage fluid_stage_ = 0, dem_stage_ = 0, coupling_stage_ = 0;
+  PetscLogEvent repartition_event_ = 0;
+  parallel::BalanceOptions balance_options_;
+  PetscReal work_imbalance_ = 1.0;  // the last measurement (time-series column)
 };
 
 }  // namespace talus::scene

@@ -41,6 +41,10 @@ class FluidBox : public Scene {
   virtual PetscErrorCode initial_state() { return PETSC_SUCCESS; }
   virtual PetscErrorCode finish_case(PetscReal t) { return PETSC_SUCCESS; }
 
+  // Collective. After grid_.set_ownership_ranges (a coupled scene's load balance): the fluid's
+  // fields on the new layout (flow::Fluid::repartition) and the snapshot velocity re-created.
+  PetscErrorCode repartition_fluid();
+
   // Values of a global Vec of `dm` along `axis` through the point with the other two indices
   // of `at`, on every rank (each point is owned by exactly one rank and summed in).
   PetscErrorCode line_values(DM dm, Vec v, int axis, flow::Index at,
