@@ -194,7 +194,8 @@ talus_add_failure_test(NAME dem_balance_threshold_below_one
 # A coupled run re-balanced during the run (src/scene/coupled_box.cpp, "Balance";
 # tests/verification/coupled_balance_check.cpp): 200 spheres dropped at t = 10 ms into the upper
 # half of the liquid-fluidised bed (4 x 4 x 24 cells, split along z), to t = 40 ms (21 adaptive
-# steps), the work per rank measured every 10 steps. Against the run without -dem_balance_axis:
+# steps; the bed's averages from 30 ms, after the drop, in layers 14-18 it reaches), the work
+# per rank measured every 10 steps. Against the run without -dem_balance_axis:
 #  - same: the split chosen from the cells alone (sphere cost 1e-6) is the even one it has, so
 #    the grid, fluid, coupling and layout re-created at set-up and at steps 10 and 20 (fields
 #    moved through the natural order, bodies migrated) must give the same run bit for bit
@@ -213,7 +214,8 @@ talus_add_failure_test(NAME dem_balance_threshold_below_one
 #    before the first re-balance.
 set(_coupled_bed -options_file ${TALUS_DIR}/cases/verification/fluidised-bed/fluidised_bed.opts
     -dem_insert_count 200 -dem_insert_start 0.01 -dem_insert_box 0,0,0.026,0.008,0.008,0.047
-    -t_final 0.04 -fluidised_bed_average_from 0 -progress_interval 100000
+    -t_final 0.04 -fluidised_bed_average_from 0.03 -fluidised_bed_bed_layers 14,18
+    -progress_interval 100000
     -checkpoint_interval 0.04 -dem_balance_interval 10)
 foreach(np 2 3)
   set(out ${TALUS_TEST_OUTPUT}/coupled_rebalance.np${np})
