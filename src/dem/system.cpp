@@ -445,6 +445,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   // staleness per step serves the sort, the parallel bound check and the contact pass.
   const bool sort_due = sort_interval_ > 0 && neighbors_.builds() >= next_sort_build_;
   if (after_drift_) {
+    if (rebuild && before_reorder_) PetscCall(before_reorder_());
     if (sort_due && rebuild) PetscCall(sort_bodies());
     PetscCall(after_drift_(rebuild));
     // The decision said no sphere could pass skin/2; should one have, the bound is wrong.

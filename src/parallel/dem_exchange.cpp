@@ -59,7 +59,6 @@ void connect(dem::DemSystem &system, DemExchange &exchange, RebuildHooks hooks) 
   auto after_drift = [&system, &exchange, hooks](bool rebuild) -> PetscErrorCode {
     PetscFunctionBeginUser;
     if (rebuild) {
-      if (hooks.before) PetscCall(hooks.before());
       exchange.set_skin(system.skin());
       PetscCall(exchange.rebuild(system.particles(), &system.contact_history(),
                                  exchange.stats().rebuilds + exchange.stats().refreshes));
@@ -70,7 +69,7 @@ void connect(dem::DemSystem &system, DemExchange &exchange, RebuildHooks hooks) 
     PetscFunctionReturn(PETSC_SUCCESS);
   };
   auto after_forces = [&system, &exchange]() -> PetscErrorCode { return exchange.reverse_sum(system.particles()); };
-  system.set_exchange(after_drift, after_forces);
+  system.set_exchange(after_drift, after_forces, hooks.before);
 }
 
 PetscErrorCode initial_rebuild(dem::DemSystem &system, DemExchange &exchange, PetscInt step) {

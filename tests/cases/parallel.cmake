@@ -244,6 +244,26 @@ foreach(pair "2;3" "3;2")
                                 coupled_rebalance_plain.np${other}
                        ENV TALUS_SCATTER=${TALUS_TEST_OUTPUT}/coupled_rebalance.np${other}/plain)
 endforeach()
+# The spatial sort of the bodies (-dem_sort_interval, default every rebuild) must not hand a
+# sphere's drag reaction to another sphere's cell: the coupling deposits its impulses before
+# the sort reorders the store (DemSystem::set_exchange, before_reorder). 200 spheres dropped
+# across the 2-rank boundary (24 mm); sorted and unsorted runs agree step by step within 1e-8
+# relative in fluid and particle kinetic energy and fluid force (measured 6.4e-12 on 1 rank,
+# 3.8e-12 on 2: the rounding of contact sums in another order; 5.3e-2 and 2.3e-2 while the
+# sort came before the deposit).
+set(_coupled_drop -options_file ${TALUS_DIR}/cases/verification/fluidised-bed/fluidised_bed.opts
+    -dem_insert_count 200 -dem_insert_start 0.01 -dem_insert_box 0,0,0.016,0.008,0.008,0.032
+    -t_final 0.04 -fluidised_bed_average_from 0.03 -fluidised_bed_bed_layers 4,8
+    -progress_interval 100000)
+foreach(np 1 2)
+  set(out ${TALUS_TEST_OUTPUT}/coupled_sort.np${np})
+  talus_parallel_run(NAME coupled_sort_unsorted.np${np} NP ${np} OUT ${out}/unsorted
+                     ARGS ${_coupled_drop} -dem_sort_interval 0)
+  talus_parallel_run(NAME coupled_sort.np${np} NP ${np} OUT ${out}/sorted ARGS ${_coupled_drop})
+  talus_parallel_check(NAME coupled_sort.np${np} FILTER RestartCheck.OtherRanks
+                       OUT ${out}/sorted REFERENCE ${out}/unsorted
+                       REQUIRES coupled_sort_unsorted.np${np} coupled_sort.np${np})
+endforeach()
 # A bad balance option in a coupled scene stops the run at start-up naming option, value and
 # the valid ones.
 talus_add_failure_test(NAME coupled_balance_axis_unknown NP 2

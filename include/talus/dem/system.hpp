@@ -94,11 +94,16 @@ class DemSystem {
   // anyway; rebuild is true on every rank when some sphere could pass skin/2 or some rank's
   // layout changed. Should a rank find its list stale after a refresh, the bound was wrong and
   // the run stops (a bug, never a missed contact).
+  // `before_reorder` (optional) runs on a rebuild step before anything reorders the store,
+  // the spatial sort (-dem_sort_interval) included: a coupling that keeps per-sphere state by
+  // store index (drag impulses, travel) hands it over there, while indices still name the
+  // spheres it was accumulated for.
   using DriftHook = std::function<PetscErrorCode(bool rebuild)>;
   using Hook = std::function<PetscErrorCode()>;
-  void set_exchange(DriftHook after_drift, Hook after_forces) {
+  void set_exchange(DriftHook after_drift, Hook after_forces, Hook before_reorder = {}) {
     after_drift_ = std::move(after_drift);
     after_forces_ = std::move(after_forces);
+    before_reorder_ = std::move(before_reorder);
   }
   // The Verlet skin: -dem_skin_fraction times the smallest sphere radius of ALL ranks (known
   // after stable_step(); 0 before any sphere exists), so every rank builds with one skin.
@@ -162,7 +167,7 @@ class DemSystem {
   NeighborList neighbors_;
   ContactHistoryAttachment history_{neighbors_};
   DriftHook after_drift_;
-  Hook after_forces_;
+  Hook after_forces_, before_reorder_;
   Kick velocity_kick_;
   PetscReal min_radius_ = PETSC_MAX_REAL;  // smallest sphere radius of all ranks
   ContactBatch batch_;

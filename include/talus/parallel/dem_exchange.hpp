@@ -68,7 +68,10 @@ class DemExchange {
 // halo with the system's current skin; the list then rebuilds because the store layout
 // changed), else a refresh; after every contact pass, the reverse sum. `exchange` must outlive
 // the system's steps. Optional hooks run just before and just after a rebuild (it reorders the
-// store): a coupling deposits its per-sphere state before and samples it again after.
+// store): a coupling deposits its per-sphere state before and samples it again after. `before`
+// runs ahead of the system's spatial sort too (DemSystem::set_exchange), which reorders the
+// store on rebuild steps before the migration: run after it, a coupling would deposit each
+// sphere's impulse at another sphere's place.
 struct RebuildHooks {
   std::function<PetscErrorCode()> before, after;
 };
