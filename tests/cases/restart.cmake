@@ -110,9 +110,10 @@ set_tests_properties(bad_input.restart_flow_other_grid PROPERTIES FIXTURES_REQUI
 # The Couette segregation bed, tiny: 100 grains deposited for 0.15 s in 24 x 12 x 30 mm
 # (10 x 5 x 20 cells), sheared for 20 fluid steps of 8.75e-4 s, checkpoint at step 10, samples
 # every 2 ms (profiles from 4 ms), 3 tracked grains, snapshots every 5 steps (the XDMF
-# collections of the continued run must list the earlier snapshots too). About 10 s a run.
+# collections of the continued run must list the earlier snapshots too; the case files' own
+# step and fluid drag are 3.5e-3 s and reaction_local). About 10 s a run.
 set(_restart_couette -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
-    -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 100
+    -dt_max 8.75e-4 -coupling_fluid_drag reaction -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 100
     -segregation_insert_height 0.03 -segregation_deposit_time 0.15 -dem_dt_contact_fraction 0.2
     -t_final 0.0175 -segregation_sample_interval 0.002 -segregation_average_start 0.004
     -segregation_tracked 3 -output_interval 0.004375 -progress_interval 100000

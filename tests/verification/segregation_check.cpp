@@ -258,55 +258,91 @@ TEST(SegregationSheared, PressureGradientStaysBoundedAndLiquidMomentumBalances) 
               100 * drag / lid);
 }
 
+namespace {
+
+// Relative differences of a run (directory `other`) from the reference run (TALUS_OUTPUT), over
+// t >= 0.1 s: mean stream-wise drag on the bed, the grains' and the liquid's kinetic energy, and
+// the largest over the bed's profile bins (from 1.5 mm below the bed surface to 1.5 mm above it,
+// where grains are) of the mean stream-wise grain velocity.
+struct RunDifference {
+  double drag, particle_ke, fluid_ke, worst_bin;
+};
+
+RunDifference difference_from_reference(const std::string &other) {
+  const double t0 = 0.1, surface = summary("bed_surface");
+  const auto ref = talus::test::read_csv(dir() + "/time_series.csv");
+  const auto ref_profile = talus::test::read_csv(dir() + "/bed_profile.csv");
+  const auto ts = talus::test::read_csv(other + "/time_series.csv");
+  const auto profile = talus::test::read_csv(other + "/bed_profile.csv");
+  auto relative = [&](const char *column) {
+    return window_mean(ts, column, t0) / window_mean(ref, column, t0) - 1;
+  };
+  RunDifference d{relative("drag_x"), relative("particle_ke"), relative("kinetic_energy"), 0.0};
+  const auto &z = ref_profile.at("z");
+  EXPECT_EQ(profile.at("z").size(), z.size()) << other;
+  for (std::size_t b = 0; b < std::min(z.size(), profile.at("z").size()); ++b)
+    if (std::abs(z[b] - surface) <= 1.5e-3)
+      d.worst_bin = std::max(d.worst_bin,
+                             std::abs(profile.at("u_x")[b] / ref_profile.at("u_x")[b] - 1));
+  std::printf("%s: drag %+.2f %%, worst grain velocity bin %.1f %%, grain KE %+.1f %%, liquid KE "
+              "%+.2f %%\n",
+              other.c_str(), 100 * d.drag, 100 * d.worst_bin, 100 * d.particle_ke,
+              100 * d.fluid_ke);
+  return d;
+}
+
+std::string env(const char *name) {
+  const char *value = std::getenv(name);
+  EXPECT_NE(value, nullptr) << name << " (the other runs) is not set";
+  return value ? value : "";
+}
+
+}  // namespace
+
 // SegregationTimeStep: the sheared 700-grain bed (archimedes buoyancy, -coupling_fluid_drag
 // implicit) at fluid steps of 1.4e-2 s (the lid's advective CFL grants
 // 1.0e-2 s), 3.5e-3 s and 8.75e-4 s, profiles over 0.1-0.3 s (tests/cases/segregation.cmake,
 // segregation_step_*). Against the 8.75e-4 s run (TALUS_OUTPUT; the others in TALUS_STEPS):
-//  - the mean stream-wise drag on the bed within 3 % (measured +1.0 % at 1.4e-2 s, +0.1 % at
-//    3.5e-3 s; with -coupling_fluid_drag reaction the 1.4e-2 s run was -79 %);
-//  - the mean stream-wise grain velocity of the bed's profile bins (from 1.5 mm below the bed
-//    surface to 1.5 mm above it, where grains are) within 35 % bin by bin (measured up to +29 %
-//    at 1.4e-2 s, in the bin at the surface, +7 % at 3.5e-3 s; reaction: -95 %);
+//  - the mean stream-wise drag on the bed within 3 % (measured -0.85 % at 1.4e-2 s, -0.15 % at
+//    3.5e-3 s on main a4b1da6; +1.0 %, +0.1 % before the dashpot-bound DEM step; with
+//    -coupling_fluid_drag reaction the 1.4e-2 s run was -79 %);
+//  - the mean stream-wise grain velocity of the bed's profile bins within 35 % bin by bin
+//    (measured up to 15 % at 1.4e-2 s, 3.9 % at 3.5e-3 s; before: +29 %, +7 %; reaction: -95 %);
 //  - the liquid's kinetic energy within 1 %;
-//  - convergence order of the grains' kinetic energy error: log4(e(1.4e-2) / e(3.5e-3)) >= 0.7.
-//    Measured against a 4.4e-4 s run: particle KE +23.6 %, +3.4 %, -0.3 % at 1.4e-2, 3.5e-3,
+//  - convergence order of the grains' kinetic energy error: log4(e(1.4e-2) / e(3.5e-3)) >= 0.7
+//    (measured 1.00: -15.8 %, -4.0 %). Measured before against a 4.4e-4 s run: particle KE +23.6 %, +3.4 %, -0.3 % at 1.4e-2, 3.5e-3,
 //    8.75e-4 s (order 1.4 over the first factor 4), the surface bin's grain velocity +28 %,
 //    +6 %, -1 % (order 1.1): first order, as the particles see the last fluid step's velocity.
 TEST(SegregationTimeStep, LargeStepReproducesTheSmallStep) {
-  const char *steps = std::getenv("TALUS_STEPS");
-  ASSERT_NE(steps, nullptr) << "TALUS_STEPS (the larger-step runs) is not set";
-  const std::string list(steps);
-  const std::string coarse = list.substr(0, list.find(',')),
-                    medium = list.substr(list.find(',') + 1);
-  const auto ref = talus::test::read_csv(dir() + "/time_series.csv");
-  const auto ref_profile = talus::test::read_csv(dir() + "/bed_profile.csv");
-  const double surface = summary("bed_surface"), t0 = 0.1;
-  const double ref_drag = window_mean(ref, "drag_x", t0);
-  const double ref_ke = window_mean(ref, "particle_ke", t0);
-  const double ref_fluid_ke = window_mean(ref, "kinetic_energy", t0);
+  const std::string list = env("TALUS_STEPS");
   double error_ke[2] = {0, 0};
   int k = 0;
-  for (const std::string &other : {coarse, medium}) {
-    const auto ts = talus::test::read_csv(other + "/time_series.csv");
-    const auto profile = talus::test::read_csv(other + "/bed_profile.csv");
-    const double drag = window_mean(ts, "drag_x", t0);
-    EXPECT_NEAR(drag, ref_drag, 0.03 * std::abs(ref_drag)) << other;
-    EXPECT_NEAR(window_mean(ts, "kinetic_energy", t0), ref_fluid_ke, 0.01 * ref_fluid_ke) << other;
-    const auto &z = ref_profile.at("z");
-    ASSERT_EQ(profile.at("z").size(), z.size());
-    double worst = 0;
-    for (std::size_t b = 0; b < z.size(); ++b) {
-      if (std::abs(z[b] - surface) > 1.5e-3) continue;
-      const double u = profile.at("u_x")[b], u_ref = ref_profile.at("u_x")[b];
-      EXPECT_NEAR(u, u_ref, 0.35 * std::abs(u_ref)) << other << " z = " << z[b];
-      worst = std::max(worst, std::abs(u / u_ref - 1));
-    }
-    error_ke[k++] = std::abs(window_mean(ts, "particle_ke", t0) / ref_ke - 1);
-    std::printf("%s: drag %+.2f %%, worst grain velocity bin %.1f %%, grain KE %+.1f %%\n",
-                other.c_str(), 100 * (drag / ref_drag - 1), 100 * worst,
-                100 * (window_mean(ts, "particle_ke", t0) / ref_ke - 1));
+  for (const std::string &other : {list.substr(0, list.find(',')), list.substr(list.find(',') + 1)}) {
+    const RunDifference d = difference_from_reference(other);
+    EXPECT_LE(std::abs(d.drag), 0.03) << other;
+    EXPECT_LE(std::abs(d.fluid_ke), 0.01) << other;
+    EXPECT_LE(d.worst_bin, 0.35) << other;
+    error_ke[k++] = std::abs(d.particle_ke);
   }
   const double order = std::log(error_ke[0] / error_ke[1]) / std::log(4.0);
   EXPECT_GE(order, 0.7);
   std::printf("grain KE error order over 1.4e-2 -> 3.5e-3 s: %.2f\n", order);
+}
+
+// SegregationLocalStep: the smoothed reaction with its implicit coefficient unsmoothed
+// (-coupling_fluid_drag reaction_local, include/talus/coupling/exchange.hpp), which the Couette
+// opts run at 3.5e-3 s, against the smoothed reaction (-coupling_fluid_drag reaction) at
+// 8.75e-4 s, which they ran before (TALUS_OUTPUT; tests/cases/segregation.cmake,
+// segregation_local_step_3.5e-3, segregation_reaction_step_8.75e-4): the same bed as above.
+// Within 3 % in drag, 5 % in the grains' kinetic energy, 1 % in the liquid's and 5 % in every
+// grain velocity bin of the surface layer. Measured: drag -0.41 %, grain KE -0.2 %, liquid KE
+// +0.02 %, worst bin 2.3 %. (At 1.4e-2 s, not checked here: drag -13.8 %, grain KE -37.8 %,
+// bins -7 % at the surface to -40 % 1.3 mm below it; reaction at 3.5e-3 s: -41.5 % in u_x at
+// the surface, the table in cases/couette-segregation/couette-segregation.opts.)
+TEST(SegregationLocalStep, ReproducesTheSmoothedReactionAtTheSmallStep) {
+  const RunDifference d = difference_from_reference(env("TALUS_LOCAL"));
+  EXPECT_LE(std::abs(d.drag), 0.03);
+  EXPECT_LE(std::abs(d.particle_ke), 0.05);
+  EXPECT_LE(std::abs(d.fluid_ke), 0.01);
+  EXPECT_LE(d.worst_bin, 0.05);
 }

@@ -88,10 +88,15 @@
 //     smoothing of the exchange (2 d_s) spreads the grains' reaction up into the liquid, which
 //     then drives the surface grains harder.
 //     -coupling_fluid_drag reaction_local keeps the smoothed reaction S and its steady state
-//     and takes K unsmoothed (no inertia above the bed): at 1.4e-2 s against the 8.75e-4 s run
-//     (same mode; which agrees with reaction within 6 %) drag -12 %, surface grain velocity
-//     -25 %, grain kinetic energy -53 % (reaction: -78 %, -75 %, -94 %); not yet converged
-//     enough for the large step (measured by hand, tiny sheared bed, not a test yet).
+//     and takes K unsmoothed (no inertia above the bed): the paper's smoothed model at 4x the
+//     step reaction needs. On the tiny sheared bed at 3.5e-3 s against reaction at 8.75e-4 s:
+//     drag -0.4 %, grain kinetic energy -0.2 %, grain velocity within 2.3 % in every bin of the
+//     surface layer (tests/cases/segregation.cmake, segregation_local_step_3.5e-3); at 1.4e-2 s
+//     still drag -14 %, grain kinetic energy -38 % (reaction there: -78 %, -94 %). The Couette
+//     case files use it at 3.5e-3 s. Smoothing K and the grains' velocity too and letting the
+//     spheres feel G u (the adjoint pair: conservative, fully implicit, lag-free on the fluid
+//     side) was tried and is another model again: drag on the tiny bed 10x the smoothed
+//     reaction's, the bed moving as a plug, and still 16-19 % off its own small step.
 // A drag law used out of range (particles larger than the averaging length, solid fraction
 // above random close packing) is warned about once, naming the smoothing length or cell size
 // that would be in range (regime.hpp); an explicit drag step above 2 tau is refused.
