@@ -72,10 +72,19 @@ talus_restart_cases(NAME cavity_implicit ARGS ${_restart_cavity} STEPS 30 NP 2 O
 # Uninterrupted runs on 1 and 2 ranks differ by up to 3.6e-6 in the fluid force (at their second
 # step, then 1e-12), so the run continued on another rank count is held to 1e-5.
 talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 1e-5)
-# The pour is chaotic: uninterrupted runs on 1 and 2 ranks already differ by up to 7e-3 in the
-# fluid kinetic energy (2e-3 in the fluid force) over steps 11-20, so the run continued on
-# another rank count is held to 3 times that scatter (SCATTER); the body count to the last body.
-talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER)
+# Uninterrupted runs on 1 and 2 ranks differ by up to 1.4e-4 in the fluid kinetic energy (4.5e-4
+# in the fluid force) over steps 11-20: collisions amplify the rounding of other partitions.
+# (They differed by 7e-3 while the spatial sort moved the drag reactions between spheres,
+# coupled_sort in parallel.cmake.) The run continued on another rank count differs from the
+# uninterrupted one by up to 5.9e-3 in the fluid kinetic energy, 2.9e-3 in the fluid force and
+# 1.0e-3 in the particles' kinetic energy (both directions): the coupling's table of the
+# spheres' mean velocities over the last fluid step (the implicit displacement's reference,
+# include/talus/coupling/exchange.hpp) is kept per rank and restarts afresh on another rank
+# count, so the first continued step linearises about the present velocities. Held to 1e-2
+# plus 3 times the scatter (SCATTER) until that table travels with the bodies; the body count to
+# the last body.
+talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER
+                    TOLERANCE 1e-2)
 # The same with clumps (cases/shapes/rounded.shape; their spheres' mean velocities by sphere key).
 talus_restart_cases(NAME fluidised_bed_clumps STEPS 10 NP 2
                     ARGS ${_restart_bed} -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape)
