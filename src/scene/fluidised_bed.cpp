@@ -186,6 +186,11 @@ class FluidisedBedScene final : public CoupledBox {
                     height = sum_[2] / samples_;
     const PetscInt k0 = bed_layers_[0], k1 = bed_layers_[1];
     const PetscReal z0 = grid_.origin()[2];
+    // Without spheres the highest sphere top is the reduction's identity, -PETSC_MAX_REAL.
+    PetscCheck(height > z0, ctx_.comm, PETSC_ERR_USER_INPUT,
+               "No sphere was in the column while the pressure drop was averaged (from "
+               "-fluidised_bed_average_from %g s to the end): insert the bed before that time",
+               (double)average_from_);
     PetscCheck(height >= z0 + (k1 + 1) * h, ctx_.comm, PETSC_ERR_USER_INPUT,
                "-fluidised_bed_bed_layers %" PetscInt_FMT ",%" PetscInt_FMT " reach above the bed "
                "(highest sphere top %g m, layer %" PetscInt_FMT " ends at %g m): choose layers "

@@ -69,6 +69,11 @@ set_tests_properties(check.fluidised_bed_tall PROPERTIES
                      ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_tall_U4.8e-3"
                      LABELS verification
                      FIXTURES_REQUIRED "fluidised_bed_tall_U2.4e-3;fluidised_bed_tall_U4.8e-3")
+# A run whose column held no sphere while it averaged says so (not a layer check on -inf).
+talus_add_failure_test(NAME fluidised_bed_no_spheres_averaged
+                       ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
+                            -dem_insert_start 0.1 -t_final 0.02 -fluidised_bed_average_from 0.01
+                       MESSAGE "No sphere was in the column while the pressure drop was averaged \\(from -fluidised_bed_average_from 0.01 s")
 # In-bed probes outside the bed are refused at start-up.
 talus_add_failure_test(NAME fluidised_bed_layers_reversed
                        ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
