@@ -4,12 +4,12 @@
 
 namespace talus::coupling {
 
-PetscErrorCode BodySpheres::view(const dem::ParticleStore &store, SphereView *view) {
+PetscErrorCode BodySpheres::view(dem::ParticleStore &store, SphereView *view) {
   PetscFunctionBeginUser;
-  const auto &b = store.bodies();
+  auto &b = store.bodies();
   const auto &s = store.spheres();
   const std::size_t n = store.owned_spheres();
-  mass_.resize(n), share_.resize(n), flags_.resize(n), id_.resize(n);
+  mass_.resize(n), share_.resize(n), flags_.resize(n);
   for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
     const PetscInt first = b.first_sphere[i], count = b.sphere_count[i];
     PetscReal r3 = 0.0;  // sum of the spheres' r^3
@@ -20,14 +20,15 @@ PetscErrorCode BodySpheres::view(const dem::ParticleStore &store, SphereView *vi
       mass_[p] = count == 1 ? b.mass[i] : b.mass[i] * s.radius[p] * s.radius[p] * s.radius[p] / r3;
       share_[p] = share;
       flags_[p] = b.flags[i];
-      id_[p] = static_cast<std::int64_t>(dem::sphere_key(b.id[i], s.local[p]));
     }
   }
   *view = SphereView{std::span<const Vec3>(s.position.data(), n),
                      std::span<const PetscReal>(s.radius.data(), n),
                      mass_,
                      flags_,
-                     id_,
+                     std::span<dem::FluidStepMotion>(b.fluid_motion.data(), store.owned_bodies()),
+                     std::span<const PetscInt>(s.body.data(), n),
+                     std::span<const Vec3>(b.position.data(), store.owned_bodies()),
                      share_};
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -14,20 +14,20 @@ static_assert(sizeof(Vec3) == 3 * sizeof(PetscReal), "Vec3 must be three packed 
 std::span<PetscReal> flat(std::vector<Vec3> &v) { return {v.data()->data(), 3 * v.size()}; }
 }  // namespace
 
-PetscErrorCode single_sphere_view(const dem::ParticleStore &store, SphereView *view) {
+PetscErrorCode single_sphere_view(dem::ParticleStore &store, SphereView *view) {
   PetscFunctionBeginUser;
   const PetscInt n = store.owned_bodies();
   PetscCheck(store.owned_spheres() == n, PETSC_COMM_SELF, PETSC_ERR_SUP,
              "The unresolved coupling takes single-sphere bodies; this rank has %" PetscInt_FMT
              " bodies made of %" PetscInt_FMT " spheres (clumps)",
              n, store.owned_spheres());
-  const auto &b = store.bodies();
+  auto &b = store.bodies();
   const auto &s = store.spheres();
   *view = SphereView{std::span<const Vec3>(s.position.data(), n),
                      std::span<const PetscReal>(s.radius.data(), n),
                      std::span<const PetscReal>(b.mass.data(), n),
                      std::span<const std::uint8_t>(b.flags.data(), n),
-                     std::span<const std::int64_t>(b.id.data(), n)};
+                     std::span<dem::FluidStepMotion>(b.fluid_motion.data(), n)};
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -108,44 +108,17 @@ void MomentumExchange::resize(std::size_t n) {
                   &u_eff_})
     v->resize(n);
   if (impulse_.size() != n) impulse_.assign(n, Vec3::Zero());
-  if (step_travel_.size() != n) step_travel_.assign(n, Vec3::Zero());
 }
 
-const Vec3 *MomentumExchange::last_mean_velocity(std::int64_t id, std::size_t p) {
-  if (p < last_id_.size() && last_id_[p] == id) return &last_mean_velocity_[p];  // same order
-  if (last_by_id_.size() != last_id_.size()) {
-    last_by_id_.resize(last_id_.size());
-    for (std::size_t i = 0; i < last_by_id_.size(); ++i) last_by_id_[i] = i;
-    std::sort(last_by_id_.begin(), last_by_id_.end(),
-              [this](std::size_t a, std::size_t b) { return last_id_[a] < last_id_[b]; });
-  }
-  const auto it = std::lower_bound(last_by_id_.begin(), last_by_id_.end(), id,
-                                   [this](std::size_t i, std::int64_t v) { return last_id_[i] < v; });
-  if (it == last_by_id_.end() || last_id_[*it] != id) return nullptr;  // new here
-  return &last_mean_velocity_[*it];
-}
-
-PetscErrorCode MomentumExchange::carry_travel(const SphereView &spheres) {
-  PetscFunctionBeginUser;
-  if (spheres.id.empty()) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCheck(step_travel_.size() == spheres.size(), PETSC_COMM_SELF, PETSC_ERR_ORDER,
-             "MomentumExchange: %zu spheres given for %zu accumulated displacements",
-             spheres.size(), step_travel_.size());
-  // Merge this rank's travel so far into the table by id (a body that leaves the rank takes
-  // its part with it: its mean velocity then falls back to the sampled one, see sample_fluid).
-  std::vector<std::pair<std::int64_t, Vec3>> merged;
-  merged.reserve(carried_travel_.size() + spheres.size());
-  for (std::size_t p = 0; p < spheres.size(); ++p) merged.emplace_back(spheres.id[p], step_travel_[p]);
-  std::sort(merged.begin(), merged.end(),
-            [](const auto &a, const auto &b) { return a.first < b.first; });
-  for (const auto &[id, travel] : carried_travel_) {
-    auto it = std::lower_bound(merged.begin(), merged.end(), id,
-                               [](const auto &e, std::int64_t v) { return e.first < v; });
-    if (it != merged.end() && it->first == id) it->second += travel;
-  }
-  carried_travel_ = std::move(merged);
-  std::fill(step_travel_.begin(), step_travel_.end(), Vec3::Zero());
-  PetscFunctionReturn(PETSC_SUCCESS);
+Vec3 MomentumExchange::reference_velocity(const SphereView &spheres, std::size_t p,
+                                          const Vec3 &sampled) const {
+  if (spheres.motion.empty() || !implicit_displacement_) return sampled;
+  const std::size_t b = spheres.body_of(p);
+  const dem::FluidStepMotion &m = spheres.motion[b];
+  if (m.mean_over <= 0) return sampled;  // new on the scene since the last fluid step
+  if (spheres.body_position.empty()) return m.mean_velocity;  // a sphere at its body's centre
+  // A clump's sphere: its mean velocity over the step, to first order in the step's rotation.
+  return m.mean_velocity + m.mean_angular_velocity.cross(spheres.position[p] - spheres.body_position[b]);
 }
 
 PetscErrorCode MomentumExchange::update_fluid_fraction(const SphereView &spheres,
@@ -179,27 +152,6 @@ PetscErrorCode MomentumExchange::restore_fluid_fraction(Vec fluid_fraction) {
   PetscFunctionBeginUser;
   PetscCall(DMGlobalToLocal(layout_.dm, fluid_fraction, INSERT_VALUES, eps_local_));
   PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-std::vector<PetscReal> MomentumExchange::mean_velocity_words() const {
-  std::vector<PetscReal> words;
-  words.reserve(4 * last_id_.size());
-  for (std::size_t p = 0; p < last_id_.size(); ++p) {
-    words.push_back(static_cast<PetscReal>(last_id_[p]));  // ids stay below 2^53: exact
-    for (int c = 0; c < 3; ++c) words.push_back(last_mean_velocity_[p][c]);
-  }
-  return words;
-}
-
-void MomentumExchange::restore_mean_velocity_words(std::span<const PetscReal> words) {
-  const std::size_t n = words.size() / 4;
-  last_id_.resize(n);
-  last_mean_velocity_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    last_id_[p] = static_cast<std::int64_t>(words[4 * p]);
-    last_mean_velocity_[p] = Vec3(words[4 * p + 1], words[4 * p + 2], words[4 * p + 3]);
-  }
-  last_by_id_.clear();
 }
 
 PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
@@ -240,10 +192,7 @@ PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
     // i.e. their MEAN velocity over it, which d(eps)/dt and the drag source saw; linearising
     // about the velocity at the step's end instead leaves beta c (v_end - v_mean) of lagged
     // force, which flips sign from step to step and grows in a sheared bed (exchange.hpp).
-    const Vec3 *mean = spheres.id.empty() || !implicit_displacement_
-                           ? nullptr
-                           : last_mean_velocity(spheres.id[p], p);
-    v_ref_[p] = mean ? *mean : velocities[p];
+    v_ref_[p] = reference_velocity(spheres, p, velocities[p]);
     c_drag_[p] = implicit_displacement_ ? phi / eps : 0.0;
     c_pressure_[p] = implicit_displacement_ && pressure_force ? phi / (eps * eps) : 0.0;
     m_eff_[p] = spheres.mass[p] + spheres.share(p) * added_mass(forces_.virtual_mass_coefficient,
@@ -280,8 +229,12 @@ PetscErrorCode MomentumExchange::kick(const SphereView &spheres, PetscReal h, co
   }
   PetscCall(check_drag_step(PetscObjectComm((PetscObject)layout_.dm), integration_, h, tau_min));
   std::copy(velocities.begin(), velocities.end(), start_velocity_.begin());
+  PetscCheck(spheres.motion.empty() || (spheres.body.empty() && spheres.motion.size() == n),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "MomentumExchange::kick takes single spheres (one motion record each, %zu for %zu "
+             "spheres); bodies of several spheres go through kick_bodies",
+             spheres.motion.size(), n);
   advance_under_drag(integration_, h, beta_eff_, m_eff_, u_eff_, accel_, velocities, drag_force_);
-  step_time_ += h;
   for (std::size_t p = 0; p < n; ++p) {
     // drag_force_ is the whole fluid force but f_pres over the sub-step. What the fluid gets
     // back is its part beta (u_f - v) at the sub-step's mean velocity v_mean = u_eff -
@@ -297,7 +250,7 @@ PetscErrorCode MomentumExchange::kick(const SphereView &spheres, PetscReal h, co
       v_mean = u_eff_[p] - drag_force_[p] / beta_eff_[p];
       drag = beta_[p] * (u_f_[p] - v_mean);
     }
-    step_travel_[p] += h * v_mean;
+    if (!spheres.motion.empty()) spheres.motion[p].add(h, v_mean, Vec3::Zero());
     impulse_[p] += h * drag;
     step_impulse_ += h * drag;
     step_fluid_impulse_ += h * (drag_force_[p] + f_pres_[p]);
@@ -318,7 +271,6 @@ PetscErrorCode MomentumExchange::deposit_impulses(const SphereView &spheres) {
     for (int c = 0; c < 3; ++c) scratch_[3 * p + c] = -impulse_[p][c] * per_volume;
   PetscCall(kernel_.deposit(layout_, spheres.position, spheres.radius, scratch_, 3, reaction_local_));
   std::fill(impulse_.begin(), impulse_.end(), Vec3::Zero());
-  PetscCall(carry_travel(spheres));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -352,20 +304,8 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
   if (!implicit) PetscCall(smoother_.smooth_components(source, 3));
   last_step_impulse_ = step_impulse_;
   last_step_fluid_impulse_ = step_fluid_impulse_;
-  // The step's mean velocity of every sphere, in their present order, for the next v_ref.
-  if (step_time_ > 0)
-    last_id_.assign(spheres.id.begin(), spheres.id.end());
-  else
-    last_id_.clear();
-  last_mean_velocity_.resize(last_id_.size());
-  last_by_id_.clear();
-  for (std::size_t p = 0; p < last_id_.size(); ++p) {
-    const auto it = std::lower_bound(carried_travel_.begin(), carried_travel_.end(), last_id_[p],
-                                     [](const auto &e, std::int64_t v) { return e.first < v; });
-    last_mean_velocity_[p] = it->second / step_time_;
-  }
-  carried_travel_.clear();
-  step_time_ = 0.0;
+  // The step's mean velocity of every body, for the next v_ref.
+  for (dem::FluidStepMotion &m : spheres.motion) m.close_step();
   step_impulse_ = step_fluid_impulse_ = Vec3::Zero();
 
   for (std::size_t p = 0; p < n; ++p) k_p_[p] = beta_[p] * per_volume;

@@ -101,9 +101,12 @@ PetscErrorCode MomentumExchange::kick_bodies(const SphereView &spheres, dem::Bod
     body_u_[i] = body_beta_[i] > 0 ? (u / body_beta_[i]).eval() : Vec3::Zero();
     body_accel_[i] = f / body_m_eff_[i];
   }
+  PetscCheck(spheres.motion.empty() || spheres.motion.size() == static_cast<std::size_t>(owned),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "kick_bodies: %zu motion records for %" PetscInt_FMT " bodies", spheres.motion.size(),
+             owned);
   advance_under_drag(integration_, h, body_beta_, body_m_eff_, body_u_, body_accel_,
                      std::span<Vec3>(b.velocity.data(), owned), body_drag_);
-  step_time_ += h;
   for (PetscInt i = 0; i < owned; ++i) {
     const PetscInt first = b.first_sphere[i], last = first + b.sphere_count[i];
     const bool frozen = b.flags[i] & dem::kFrozen;
@@ -111,6 +114,7 @@ PetscErrorCode MomentumExchange::kick_bodies(const SphereView &spheres, dem::Bod
     if (!frozen && body_beta_[i] > 0) {
       v_mean = body_u_[i] - body_drag_[i] / body_beta_[i];
     }
+    if (!spheres.motion.empty()) spheres.motion[i].add(h, v_mean, body_omega_mean_[i]);
     Vec3 fluid_force = frozen ? Vec3::Zero() : body_drag_[i];
     for (PetscInt p = first; p < last; ++p) {
       const Vec3 r = spheres.position[p] - b.position[i];
@@ -119,7 +123,6 @@ PetscErrorCode MomentumExchange::kick_bodies(const SphereView &spheres, dem::Bod
       drag_force_[p] = frozen ? drag : Vec3(beta_eff_[p] * (u_eff_[p] - v_sphere));
       if (frozen) fluid_force += drag;
       fluid_force += f_pres_[p];
-      step_travel_[p] += h * v_sphere;
       impulse_[p] += h * drag;
       step_impulse_ += h * drag;
     }

@@ -461,11 +461,11 @@ PetscErrorCode CoupledBox::save_checkpoint(PetscViewer hdf5) {
                                   static_cast<PetscReal>(steps_), work_imbalance_};
   const std::vector<PetscReal> more = case_counters();
   counters.insert(counters.end(), more.begin(), more.end());
-  // This rank's words: the coupling's (their number first), then the case's.
-  std::vector<PetscReal> words = coupling_.mean_velocity_words();
+  // This rank's words: the case's, after their number, so that a restart on the same rank
+  // count always gets some back (on another it gets none: load_dem). The coupling's per-body
+  // state is in the bodies' rows (dem::FluidStepMotion).
+  std::vector<PetscReal> words = case_rank_words();
   words.insert(words.begin(), static_cast<PetscReal>(words.size()));
-  const std::vector<PetscReal> case_words = case_rank_words();
-  words.insert(words.end(), case_words.begin(), case_words.end());
   PetscCall(parallel::save_dem(hdf5, dem_state(), counters, words));
   PetscCall(parallel::save_balance_ranges(hdf5, "/dem", decomposition_, balance_options_));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -488,17 +488,16 @@ PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
                                &counters, &words));
   // Empty on another rank count (see save_checkpoint for the layout).
   const bool same_ranks = !words.empty();
-  const std::size_t coupling_words = same_ranks ? static_cast<std::size_t>(words[0]) : 0;
-  PetscCheck(!same_ranks || coupling_words + 1 <= words.size(), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
-             "The checkpoint's coupling state of this rank is truncated: the file is corrupt.");
+  PetscCheck(!same_ranks || static_cast<std::size_t>(words[0]) + 1 == words.size(), PETSC_COMM_SELF,
+             PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint's scene state of this rank is truncated: the file is corrupt.");
   const std::span<const PetscReal> all(words);
-  coupling_.restore_mean_velocity_words(same_ranks ? all.subspan(1, coupling_words) : all);
   placed_ = static_cast<PetscInt>(counters[0]);
   eps_bodies_ = static_cast<PetscInt>(counters[1]);
   steps_ = static_cast<PetscInt>(counters[2]);
   work_imbalance_ = counters[3];
   PetscCall(restore_case_counters(std::span<const PetscReal>(counters).subspan(own)));
-  PetscCall(restore_case_rank_words(same_ranks ? all.subspan(1 + coupling_words) : all, same_ranks));
+  PetscCall(restore_case_rank_words(same_ranks ? all.subspan(1) : all, same_ranks));
   // The fluid holds the last update's fluid fraction, eps^{n+1}: the coupling takes it back.
   PetscCall(VecCopy(fluid_.fluid_fraction(), fluid_fraction_));
   PetscCall(coupling_.restore_fluid_fraction(fluid_fraction_));

@@ -5,9 +5,10 @@
 //                diameter): the overlapping spheres of a clump count for the clump's own volume
 //                in the fluid fraction, the buoyancy and the added mass (1 for single spheres
 //                and for clumps of spheres that do not overlap);
-//   id           the sphere key (dem::sphere_key: body id and index in the template), unique
-//                across ranks, for the implicit displacement's mean velocities;
 //   flags        the body's;
+//   body, body_position, motion: the sphere's body, the bodies' centres and their motion
+//                records (dem::FluidStepMotion, in the store's rows), for the implicit
+//                displacement's mean velocities;
 // and their velocities v + omega x (x_i - x_b), what the drag law and the fluid see.
 // Why per sphere, not per body: each sphere sits in its own cells; its drag is computed at its
 // own fluid fraction and slip velocity and summed to the body by MomentumExchange::kick_bodies.
@@ -31,15 +32,15 @@ namespace talus::coupling {
 class BodySpheres {
  public:
   // Fills `view` with the store's owned spheres (spans into the store and into this object,
-  // valid until the next call or a change of the store).
-  PetscErrorCode view(const dem::ParticleStore &store, SphereView *view);
+  // valid until the next call or a change of the store; the exchange writes the bodies'
+  // motion records through it).
+  PetscErrorCode view(dem::ParticleStore &store, SphereView *view);
   // v + omega x r of every owned sphere, from the bodies' present state.
   std::span<const Vec3> velocities(const dem::ParticleStore &store);
 
  private:
   std::vector<PetscReal> mass_, share_;
   std::vector<std::uint8_t> flags_;
-  std::vector<std::int64_t> id_;
   std::vector<Vec3> velocity_;
 };
 

@@ -20,8 +20,10 @@
 //     the displaced liquid (-coupling_displacement implicit, default): u_f and grad p are the
 //     last fluid step's answer to the particle velocity v_ref it saw: the sphere's MEAN
 //     velocity over that step (its displacement / dt_f, which d(eps)/dt and the drag source
-//     saw; kept by body id through re-orderings; v at sample_fluid for a sphere new on this
-//     rank, on the first step, or with SphereView::id empty). When
+//     saw; of a clump's sphere, the body's mean velocity plus its mean angular velocity x the
+//     sphere's present offset; kept in the body's row, dem::FluidStepMotion, so it moves with
+//     the body through re-orderings, migration and checkpoints; v at sample_fluid for a body
+//     that has not completed a fluid step, or with SphereView::motion empty). When
 //     the grains of a region change velocity together, continuity (d(eps)/dt + div(eps u) = 0)
 //     moves the liquid by -(phi / eps) dv at once and, where drag holds the liquid, its pore
 //     pressure by eps dq = K dv / eps. Taken a fluid step late (explicit), a bed denser than
@@ -107,7 +109,9 @@
 // -coupling_fluid_drag reaction|implicit (this part).
 // Covered by tests/unit/coupling_exchange_test.cpp (momentum balance to round-off; a sphere
 // settling through the whole path reaches the Schiller-Naumann terminal velocity; explicit
-// refusal).
+// refusal); the per-body motion record through migration and checkpoints by
+// tests/cases/parallel.cmake (coupled_ranks: 2 and 3 ranks against 1 within 1e-8) and
+// tests/cases/restart.cmake (restart_fluidised_bed_other: another rank count within 1e-8).
 #pragma once
 #include <petscdmda.h>
 
@@ -135,9 +139,14 @@ struct SphereView {
   // dem::BodyFlag bits per sphere, or empty (all mobile). A frozen sphere (a fixed bed) keeps
   // its velocity and gives the fluid its steady drag beta_p (u_f - v) over every sub-step.
   std::span<const std::uint8_t> flags = {};
-  // Body ids per sphere, or empty: then the implicit displacement linearises about the
-  // velocity at sampling instead of the last step's mean velocity (see MeanVelocities).
-  std::span<const std::int64_t> id = {};
+  // The coupling's record of the motion of the bodies these spheres belong to (one per owned
+  // body, written by kick / kick_bodies and exchange_fields), or empty: then the implicit
+  // displacement linearises about the velocity at sampling instead of the last step's mean.
+  std::span<dem::FluidStepMotion> motion = {};
+  // Per sphere, the index of its body in `motion` and `body_position` (the bodies' centres),
+  // or both empty: sphere p is body p, a single sphere at its centre.
+  std::span<const PetscInt> body = {};
+  std::span<const Vec3> body_position = {};
   // Per sphere, or empty (all 1): the factor on the sphere's volume in the solid fraction, the
   // buoyancy and the added mass. The spheres of a clump overlap; each counts for its volume
   // times V_body / sum_j V_j, so the clump displaces its own volume (BodySpheres).
@@ -145,13 +154,15 @@ struct SphereView {
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t p) const { return !flags.empty() && (flags[p] & dem::kFrozen); }
   PetscReal share(std::size_t p) const { return volume_share.empty() ? 1.0 : volume_share[p]; }
+  std::size_t body_of(std::size_t p) const { return body.empty() ? p : body[p]; }
 };
 
 // The owned spheres of a store whose owned bodies are all single spheres (sphere p belongs to
 // body p; masses are the bodies'). A clump is an error here: stores with clumps are viewed by
 // BodySpheres (body_spheres.hpp) and kicked by kick_bodies. Velocities to kick: the first
-// store.owned_bodies() entries of store.bodies().velocity.
-PetscErrorCode single_sphere_view(const dem::ParticleStore &store, SphereView *view);
+// store.owned_bodies() entries of store.bodies().velocity. Not const: the view writes the
+// bodies' FluidStepMotion.
+PetscErrorCode single_sphere_view(dem::ParticleStore &store, SphereView *view);
 
 class MomentumExchange {
  public:
@@ -178,12 +189,6 @@ class MomentumExchange {
   // of depositing the spheres again, whose order the checkpoint changed: so the next sampling
   // is bit-identical to the uninterrupted run's.
   PetscErrorCode restore_fluid_fraction(Vec fluid_fraction);
-  // Checkpoint: this rank's table of the last fluid step's mean velocities by body id (the next
-  // step's v_ref), as words id, vx, vy, vz per sphere; restore takes it back (restarts on the
-  // same rank count; otherwise it stays empty and v_ref falls back to the sampled velocity, as
-  // for a sphere new on a rank).
-  std::vector<PetscReal> mean_velocity_words() const;
-  void restore_mean_velocity_words(std::span<const PetscReal> words);
   // Step 2. `velocity_local` (dof 3, vector_dm) and `pressure_local` (layout.dm) are ghosted
   // local vectors with up-to-date ghosts; `velocities` the spheres' current velocities.
   PetscErrorCode sample_fluid(const SphereView &spheres, std::span<const Vec3> velocities,
@@ -210,7 +215,8 @@ class MomentumExchange {
   // Before the spheres are reordered or change rank within a fluid step (DEM migration):
   // deposits the reaction to the impulses accumulated so far at the spheres' present places
   // and zeroes them, so exchange_fields still returns the whole step's reaction. Call
-  // sample_fluid again once the store is rebuilt (the per-sphere state is by local index).
+  // sample_fluid again once the store is rebuilt (the per-sphere state is by local index; the
+  // per-body motion record is in the bodies' rows and needs nothing).
   PetscErrorCode deposit_impulses(const SphereView &spheres);
 
   // Per sphere, from the last sample_fluid / kicks.
@@ -261,17 +267,9 @@ class MomentumExchange {
   std::vector<PetscReal> body_beta_, body_m_eff_;
   std::vector<Vec3> body_u_, body_accel_, body_drag_, body_omega_mean_;
   std::vector<RotationalModes> body_modes_;
-  // Mean velocities over fluid steps by body id, for v_ref: the step in progress (sum of
-  // h v over the kicks so far, per sphere, with what was carried over a re-ordering by id)
-  // and the last completed step's, held in the order of its spheres.
-  std::vector<Vec3> step_travel_;
-  std::vector<std::pair<std::int64_t, Vec3>> carried_travel_;  // sorted by id
-  std::vector<std::int64_t> last_id_;
-  std::vector<Vec3> last_mean_velocity_;
-  std::vector<std::size_t> last_by_id_;  // indices into last_id_ sorted by id (lazily)
-  PetscReal step_time_ = 0.0;
-  PetscErrorCode carry_travel(const SphereView &spheres);
-  const Vec3 *last_mean_velocity(std::int64_t id, std::size_t p);
+  // The velocity of sphere p the last fluid step's u_f and grad p answer (v_ref), or
+  // `sampled` if its body has no completed step on record.
+  Vec3 reference_velocity(const SphereView &spheres, std::size_t p, const Vec3 &sampled) const;
   PetscLogEvent sample_event_ = 0, kick_event_ = 0, exchange_event_ = 0;
 };
 

@@ -14,6 +14,8 @@
 //  - a body's whole state is its row in `Bodies` (for_each_field visits every column, so
 //    migration packs and unpacks it without a field list of its own); owned spheres are
 //    derived from the body (template, diameter, position, orientation) and never migrate.
+//  - the unresolved coupling's memory of each body's motion over fluid steps is a column too
+//    (FluidStepMotion), so it travels with the body like the rest of its state;
 //  - contact history is keyed by SphereKey (body id and sphere index in the template), which is
 //    the same on every rank, so history can migrate with its body.
 //
@@ -50,6 +52,32 @@ inline SphereKey sphere_key(std::int64_t body_id, int local_index) {
   return (static_cast<SphereKey>(body_id) << kSphereKeyBits) | static_cast<SphereKey>(local_index);
 }
 
+// The unresolved coupling's record of a body's motion over fluid steps, for its implicit
+// displacement (include/talus/coupling/exchange.hpp: the last step's mean velocity is the
+// velocity the fluid answered). A column of Bodies rather than a table of the coupling's, so
+// that migration, ghosts, checkpoints, the spatial sort and removal carry it with its body,
+// which may change rank or place in the store within a fluid step. The DEM never reads it.
+// Written by coupling::MomentumExchange (kick, kick_bodies: add; exchange_fields: close_step).
+struct FluidStepMotion {
+  Vec3 travel = Vec3::Zero();  // sum of h v over the sub-steps of the fluid step in progress (m)
+  Vec3 turn = Vec3::Zero();    // sum of h omega over them (world frame, rad)
+  PetscReal time = 0.0;        // sum of h (s)
+  Vec3 mean_velocity = Vec3::Zero();          // travel / time of the last completed step
+  Vec3 mean_angular_velocity = Vec3::Zero();  // turn / time of it
+  PetscReal mean_over = 0.0;  // that step's time; 0: the body has not completed one yet
+
+  void add(PetscReal h, const Vec3 &velocity, const Vec3 &angular_velocity) {
+    travel += h * velocity, turn += h * angular_velocity, time += h;
+  }
+  // The step in progress becomes the last completed one (a body not moved in it has none).
+  void close_step() {
+    if (time > 0) mean_velocity = travel / time, mean_angular_velocity = turn / time;
+    mean_over = time;
+    travel = turn = Vec3::Zero();
+    time = 0.0;
+  }
+};
+
 struct Bodies {
   std::vector<std::int64_t> id;        // globally unique, never reused
   std::vector<std::int32_t> template_index;
@@ -68,6 +96,7 @@ struct Bodies {
   std::vector<Vec3> torque;              // about the centre of mass, world (N m)
   std::vector<PetscInt> first_sphere;    // owned bodies: index of the first sphere
   std::vector<std::int32_t> sphere_count;
+  std::vector<FluidStepMotion> fluid_motion;  // the coupling's, see FluidStepMotion
 
   std::size_t size() const { return id.size(); }
   // Calls f(column) for every column, so resizing, compaction and migration packing cover
@@ -76,7 +105,7 @@ struct Bodies {
   void for_each_field(F &&f) {
     f(id), f(template_index), f(size_class), f(material), f(flags), f(diameter), f(mass);
     f(principal_moments), f(position), f(velocity), f(orientation), f(angular_momentum);
-    f(angular_velocity), f(force), f(torque), f(first_sphere), f(sphere_count);
+    f(angular_velocity), f(force), f(torque), f(first_sphere), f(sphere_count), f(fluid_motion);
   }
 };
 

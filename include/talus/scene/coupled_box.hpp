@@ -42,10 +42,11 @@
 // spheres.xmf and bodies.xmf. Checkpoints: the fluid (FluidBox, /flow), the DEM state
 // (parallel/dem_checkpoint.hpp, /dem) with the box's counters (bodies placed, the body count of
 // the last fluid-fraction update, steps, the last work imbalance) and the case's (case_counters),
-// the ownership ranges along -dem_balance_axis, and per rank the
-// coupling's table of the last step's mean sphere velocities (MomentumExchange::
-// mean_velocity_words); on restart the coupling's fluid fraction is the checkpointed eps^{n+1},
-// so a continued run on the same rank count is bit-identical (tests/cases/restart.cmake). Log stages
+// the ownership ranges along -dem_balance_axis (the coupling's per-body record of the last
+// step's mean velocities, dem::FluidStepMotion, is in the bodies' rows, so it comes back with
+// each body on whichever rank owns it); on restart the coupling's fluid fraction is the
+// checkpointed eps^{n+1}, so a continued run on the same rank count is bit-identical, and on
+// another it differs by rounding only (tests/cases/restart.cmake). Log stages
 // Fluid, DEM, Coupling around the parts of a step.
 //
 // Balance (include/talus/parallel/balance.hpp; -dem_balance_axis, -dem_balance_sphere_cost,
