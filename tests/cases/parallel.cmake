@@ -264,6 +264,25 @@ foreach(np 1 2)
                        OUT ${out}/sorted REFERENCE ${out}/unsorted
                        REQUIRES coupled_sort_unsorted.np${np} coupled_sort.np${np})
 endforeach()
+# The same drop on 2 and 3 ranks (z cut at 24 mm; at 16 and 32 mm) against 1 rank, step by
+# step within 1e-8 relative in fluid and particle kinetic energy and fluid force: grains cross
+# the cuts within fluid steps, and the coupling's record of each body's motion over the fluid
+# step (its partial travel and its last step's mean velocity, the implicit displacement's
+# reference: dem::FluidStepMotion) must go with the body to its new rank. Measured on 2 / 3
+# ranks: fluid KE 3.1e-9 / 1.4e-9 (at step 7, the Poisson tolerance, before any grain crosses),
+# particle KE 9.9e-11 / 1.0e-10, fluid force 5.6e-10 / 3.1e-10. While that record stayed on the
+# rank a body left (a table per rank), the new owner linearised about the present velocity and
+# lost the partial travel: on 2 ranks 4.7e-6 in the particle KE at step 8 and 1.1e-3 at step 9,
+# up to 2.3e-2 / 6.1e-3 / 1.1e-2 (fluid KE / particle KE / fluid force) over the run; on 3 ranks
+# 2.9e-6 in the particle KE at step 13, up to 4.4e-5 / 8.7e-4 / 1.5e-3.
+talus_parallel_run(NAME coupled_sort.np3 NP 3 OUT ${TALUS_TEST_OUTPUT}/coupled_sort.np3/sorted
+                   ARGS ${_coupled_drop})
+foreach(np 2 3)
+  talus_parallel_check(NAME coupled_ranks.np${np} FILTER RestartCheck.OtherRanks
+                       OUT ${TALUS_TEST_OUTPUT}/coupled_sort.np${np}/sorted
+                       REFERENCE ${TALUS_TEST_OUTPUT}/coupled_sort.np1/sorted
+                       REQUIRES coupled_sort.np1 coupled_sort.np${np})
+endforeach()
 # A bad balance option in a coupled scene stops the run at start-up naming option, value and
 # the valid ones.
 talus_add_failure_test(NAME coupled_balance_axis_unknown NP 2
