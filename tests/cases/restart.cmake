@@ -72,20 +72,19 @@ talus_restart_cases(NAME cavity_implicit ARGS ${_restart_cavity} STEPS 30 NP 2 O
 # Uninterrupted runs on 1 and 2 ranks differ by up to 3.6e-6 in the fluid force (at their second
 # step, then 1e-12), so the run continued on another rank count is held to 1e-5.
 talus_restart_cases(NAME packed_bed ARGS ${_restart_packed} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 1e-5)
-# Uninterrupted runs on 1 and 2 ranks differ by up to 1.4e-4 in the fluid kinetic energy (4.5e-4
-# in the fluid force) over steps 11-20: collisions amplify the rounding of other partitions.
-# (They differed by 7e-3 while the spatial sort moved the drag reactions between spheres,
-# coupled_sort in parallel.cmake.) The run continued on another rank count differs from the
-# uninterrupted one by up to 5.9e-3 in the fluid kinetic energy, 2.9e-3 in the fluid force and
-# 1.0e-3 in the particles' kinetic energy (both directions): the coupling's table of the
-# spheres' mean velocities over the last fluid step (the implicit displacement's reference,
-# include/talus/coupling/exchange.hpp) is kept per rank and restarts afresh on another rank
-# count, so the first continued step linearises about the present velocities. Held to 1e-2
-# plus 3 times the scatter (SCATTER) until that table travels with the bodies; the body count to
-# the last body.
-talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER
-                    TOLERANCE 1e-2)
-# The same with clumps (cases/shapes/rounded.shape; their spheres' mean velocities by sphere key).
+# Uninterrupted runs on 1 and 2 ranks differ by up to 3.0e-10 in the fluid kinetic energy,
+# 1.4e-11 in the particles' and 5.5e-11 in the fluid force over steps 11-20 (the Poisson and
+# smoothing tolerances and parallel sums), and the run continued on another rank count differs
+# from the uninterrupted one by as much (3.0e-10, 1.4e-11, 5.4e-11, both directions; measured):
+# held to 1e-8 plus 3 times that scatter (SCATTER), the body count to the last body. It was
+# 1.4e-4 / 5.9e-3 (fluid KE: scatter / continued) while the coupling kept the spheres' mean
+# velocities over the last fluid step (the implicit displacement's reference,
+# include/talus/coupling/exchange.hpp) in a table per rank, which a migrating body left behind
+# and a restart on another rank count began afresh; they are now in the bodies' rows
+# (dem::FluidStepMotion), migrated and checkpointed with them.
+talus_restart_cases(NAME fluidised_bed ARGS ${_restart_bed} STEPS 10 NP 1 2 OTHER 2:1 1:2 SCATTER)
+# The same with clumps (cases/shapes/rounded.shape; their motion records carry the mean angular
+# velocity too).
 talus_restart_cases(NAME fluidised_bed_clumps STEPS 10 NP 2
                     ARGS ${_restart_bed} -dem_shapes ${CMAKE_SOURCE_DIR}/cases/shapes/rounded.shape)
 
@@ -127,12 +126,13 @@ set(_restart_couette -options_file ${TALUS_DIR}/cases/couette-segregation/di_fel
     -t_final 0.0175 -segregation_sample_interval 0.002 -segregation_average_start 0.004
     -segregation_tracked 3 -output_interval 0.004375 -progress_interval 100000
     -checkpoint_interval 0.00875)
-# On 1 rank the continued run differs from the 2-rank run from its first step by up to 1.3e-3
-# in the fluid force and 6e-4 in the particle kinetic energy (measured): a bed of touching
-# grains amplifies the rounding of other partitions within one fluid step of 98 DEM sub-steps,
-# and on another rank count the coupling's last-step mean sphere velocities start afresh
-# (dem_checkpoint.hpp); the fluid kinetic energy agrees to 3e-7. Hence 5e-3.
-talus_restart_cases(NAME couette ARGS ${_restart_couette} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 5e-3)
+# On 1 rank the continued run differs from the 2-rank run by up to 3.8e-9 in the particle
+# kinetic energy, 1.2e-9 in the fluid force and 3.9e-13 in the fluid kinetic energy (measured):
+# the rounding of other partitions, which a bed of touching grains amplifies within one fluid
+# step of 98 DEM sub-steps. Hence 1e-7. (It was 1.3e-3 in the fluid force and 6e-4 in the particle
+# kinetic energy while the coupling's last-step mean sphere velocities started afresh on another
+# rank count; they are now in the bodies' rows, dem::FluidStepMotion.)
+talus_restart_cases(NAME couette ARGS ${_restart_couette} STEPS 10 NP 2 OTHER 2:1 TOLERANCE 1e-7)
 talus_add_failure_test(NAME restart_couette_other_grains NP 2
                        ARGS ${_restart_couette} -segregation_count 90
                             -restart ${TALUS_TEST_OUTPUT}/restart_couette.np2/half.h5
