@@ -170,7 +170,8 @@ PetscErrorCode run(MPI_Comm comm) {
     PetscCall(scene->stable_step(&limit));
     PetscReal dt;
     if (o.dt_fixed > 0) {
-      PetscCheck(o.dt_fixed <= limit.dt, comm, PETSC_ERR_NOT_CONVERGED,
+      // A user's choice that the flow outgrew: reported as the bad input it is, in one sentence.
+      PetscCheck(o.dt_fixed <= limit.dt, comm, PETSC_ERR_USER_INPUT,
                  "At step %" PetscInt_FMT " (t = %g s) the fixed time step -dt %g exceeds the %s "
                  "stability limit %g s; lower -dt or use -dt 0 for adaptive stepping.",
                  step, (double)t, (double)o.dt_fixed, limit.reason.c_str(), (double)limit.dt);
