@@ -210,11 +210,11 @@ PetscErrorCode rebalance(Decomposition &dec, const dem::ParticleStore &store,
 
 PetscErrorCode balance_check(const Decomposition &dec, const dem::ParticleStore &store,
                              const BalanceOptions &options, PetscInt step, bool *due,
-                             PetscReal *measured) {
+                             PetscReal *measured, bool now) {
   PetscFunctionBeginUser;
   *due = false;
-  if (options.interval == 0 || dec.size() == 1 || step == 0 || step % options.interval != 0)
-    PetscFunctionReturn(PETSC_SUCCESS);
+  const bool scheduled = options.interval > 0 && step > 0 && step % options.interval == 0;
+  if (dec.size() == 1 || !(scheduled || now)) PetscFunctionReturn(PETSC_SUCCESS);
   PetscReal imbalance;
   PetscCall(work_imbalance(dec, store, options.sphere_cost, &imbalance));
   if (measured) *measured = imbalance;
@@ -226,9 +226,10 @@ PetscErrorCode balance_check(const Decomposition &dec, const dem::ParticleStore 
 }
 
 PetscErrorCode rebalance_during_run(Decomposition &dec, const dem::ParticleStore &store,
-                                    const BalanceOptions &options, PetscInt step, bool *changed) {
+                                    const BalanceOptions &options, PetscInt step, bool *changed,
+                                    bool now) {
   PetscFunctionBeginUser;
-  PetscCall(balance_check(dec, store, options, step, changed));
+  PetscCall(balance_check(dec, store, options, step, changed, nullptr, now));
   if (*changed) PetscCall(rebalance(dec, store, options));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

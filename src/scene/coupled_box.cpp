@@ -325,7 +325,9 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   // Every -dem_balance_interval steps: the imbalance in the log, and a new split of the grid
   // when it is too high; the rebuild below then migrates the bodies to it.
   bool due;
-  PetscCall(parallel::balance_check(decomposition_, particles, balance_options_, steps_, &due, &work_imbalance_));
+  PetscCall(parallel::balance_check(decomposition_, particles, balance_options_, steps_, &due,
+                                    &work_imbalance_, split_pending_));
+  split_pending_ = false;
   if (due) {
     PetscCall(parallel::rebalance_grid(grid_, decomposition_, particles, balance_options_));
     PetscCall(repartition());
@@ -483,6 +485,8 @@ PetscErrorCode CoupledBox::load_checkpoint(PetscViewer hdf5) {
     PetscCall(parallel::set_grid_ranges(grid_, decomposition_, balance_options_.axis, ranges));
     PetscCall(repartition());
   }
+  // Another rank count (or a run saved without an axis): the first step balances anew.
+  split_pending_ = ranges.empty() && balance_options_.axis >= 0;
   PetscCall(FluidBox::load_checkpoint(hdf5));
   PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), own + case_counters().size(),
                                &counters, &words));

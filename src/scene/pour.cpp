@@ -172,7 +172,9 @@ class PourScene final : public Scene {
     const double start = MPI_Wtime(), cpu_start = cpu_seconds();
     auto &particles = dem_.particles();
     bool rebalanced = false;
-    PetscCall(parallel::rebalance_during_run(decomposition_, particles, balance_, steps_++, &rebalanced));
+    PetscCall(parallel::rebalance_during_run(decomposition_, particles, balance_, steps_++, &rebalanced,
+                                             split_pending_));
+    split_pending_ = false;
     if (rebalanced) PetscCall(parallel::initial_rebuild(dem_, exchange_, steps_));
     // New or removed bodies need the ghosts out of the store; the changed layout makes the
     // next DEM step rebuild the halo on every rank.
@@ -267,6 +269,8 @@ class PourScene final : public Scene {
     PetscFunctionBeginUser;
     PetscCall(parallel::load_balance_ranges(hdf5, "/dem", decomposition_, balance_, &ranges));
     if (!ranges.empty()) PetscCall(parallel::set_ranges(decomposition_, balance_.axis, ranges));
+    // Another rank count (or a run saved without an axis): the first step balances anew.
+    split_pending_ = ranges.empty() && balance_.axis >= 0;
     PetscCall(parallel::load_dem(hdf5, decomposition_, dem_state(), 1, &counters));
     steps_ = static_cast<PetscInt>(counters[0]);
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -396,6 +400,7 @@ class PourScene final : public Scene {
   parallel::Decomposition decomposition_;
   parallel::DemExchange exchange_;
   parallel::BalanceOptions balance_;
+  bool split_pending_ = false;  // a restart's saved split did not apply (load_checkpoint)
   PetscBool periodic_x_ = PETSC_FALSE;
   dem::DemSystem dem_;
   dem::Insertion insertion_;

@@ -187,6 +187,13 @@ talus_parallel_run(NAME parallel_pour_rebalance_continue NP 2 OUT ${out}/split R
 talus_parallel_check(NAME parallel_pour_rebalance_restart FILTER ParallelPourCheck.RestartIsBitIdentical
                      OUT ${out}/split REFERENCE ${out}/full
                      REQUIRES parallel_pour_rebalance parallel_pour_rebalance_continue)
+# The checkpoint of 2 ranks continued on 3: its split does not apply, so the first step after
+# the restart measures PETSc's split (1.051) and balances it (1.002), not step 500.
+talus_parallel_run(NAME parallel_pour_rebalance_other NP 3 OUT ${out}/other REQUIRES parallel_pour_rebalance_half
+                   ARGS ${_rebalance} -dem_decomposition_procs 1,1,3 -t_final 0.0205 -restart ${out}/half.h5)
+set_tests_properties(case.parallel_pour_rebalance_other PROPERTIES PASS_REGULAR_EXPRESSION
+  "written on 2 ranks, now 3.*Step 400: work max/mean 1.0[0-9]+ over 3 ranks .*re-balancing.*-> 1.00"
+  FAIL_REGULAR_EXPRESSION "PETSC ERROR;talus: error;Segmentation")
 talus_add_failure_test(NAME dem_balance_threshold_below_one
                        ARGS ${_pour_small} -dem_balance_axis x -dem_balance_interval 10 -dem_balance_threshold 0.9
                        MESSAGE "-dem_balance_threshold")
@@ -244,6 +251,18 @@ foreach(pair "2;3" "3;2")
                                 coupled_rebalance_plain.np${other}
                        ENV TALUS_SCATTER=${TALUS_TEST_OUTPUT}/coupled_rebalance.np${other}/plain)
 endforeach()
+# A restart on another rank count cannot take the saved split (2 ranks, re-balanced to 1.053):
+# its first step measures the work on PETSc's split of 3 ranks (1.579) and balances it anew
+# (1.122), instead of waiting -dem_balance_interval steps.
+talus_parallel_run(NAME coupled_rebalance_restart_other NP 3
+                   OUT ${TALUS_TEST_OUTPUT}/coupled_rebalance.np2/restart_other
+                   REQUIRES coupled_rebalance.np2
+                   ARGS ${_coupled_bed} -dem_balance_sphere_cost 20 -dem_balance_axis z
+                        -dem_balance_threshold 1.05 -t_final 0.05 -checkpoint_interval 0
+                        -restart ${TALUS_TEST_OUTPUT}/coupled_rebalance.np2/balanced/checkpoint.h5)
+set_tests_properties(case.coupled_rebalance_restart_other PROPERTIES PASS_REGULAR_EXPRESSION
+  "written on 2 ranks, now 3.*Step 21: work max/mean 1.5[0-9]+ over 3 ranks .*re-balancing.*work max/mean 1.5[0-9]+ -> 1.1"
+  FAIL_REGULAR_EXPRESSION "PETSC ERROR;talus: error;Segmentation")
 # The spatial sort of the bodies (-dem_sort_interval, default every rebuild) must not hand a
 # sphere's drag reaction to another sphere's cell: the coupling deposits its impulses before
 # the sort reorders the store (DemSystem::set_exchange, before_reorder). 200 spheres dropped

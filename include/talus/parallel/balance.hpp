@@ -85,15 +85,17 @@ PetscErrorCode rebalance(Decomposition &decomposition, const dem::ParticleStore 
 // Collective, called once per step with the step count: every options.interval steps (never
 // on one rank) measures max/mean work, logs it and puts it in *measured (if given; untouched
 // on other steps); *due is true (on every rank) when options has an axis and the imbalance
-// exceeds options.threshold.
+// exceeds options.threshold. `now` checks on this step whatever the interval: the first step
+// after a restart whose saved split did not apply (load_balance_ranges gave none).
 PetscErrorCode balance_check(const Decomposition &decomposition, const dem::ParticleStore &store,
                              const BalanceOptions &options, PetscInt step, bool *due,
-                             PetscReal *measured = nullptr);
+                             PetscReal *measured = nullptr, bool now = false);
 
 // Collective. DEM-only decompositions: balance_check, and rebalance() when due. *changed is
-// true when it did (the same on every rank): migrate the bodies then.
+// true when it did (the same on every rank): migrate the bodies then. `now` as balance_check.
 PetscErrorCode rebalance_during_run(Decomposition &decomposition, const dem::ParticleStore &store,
-                                    const BalanceOptions &options, PetscInt step, bool *changed);
+                                    const BalanceOptions &options, PetscInt step, bool *changed,
+                                    bool now = false);
 
 // Collective. CFD-DEM scenes: `decomposition` was set up from grid.cell_dm(); the grid takes
 // `ranges` along `axis` (other axes keep their split) and the decomposition is set up again

@@ -209,6 +209,7 @@ class CoupledBox : public FluidBox {
   PetscLogStage fluid_stage_ = 0, dem_stage_ = 0, coupling_stage_ = 0;
   PetscLogEvent repartition_event_ = 0;
   parallel::BalanceOptions balance_options_;
+  bool split_pending_ = false;  // a restart's saved split did not apply (load_checkpoint)
   PetscReal work_imbalance_ = 1.0;  // the last measurement (time-series column)
 };
 
