@@ -65,13 +65,17 @@ PetscErrorCode MomentumExchange::set_from_options(MPI_Comm comm) {
   PetscCall(opt::choice(PetscOptionsObject, "-coupling_fluid_drag",
                         "How the fluid takes the drag: reaction (the particles' exact reaction, "
                         "smoothed, plus K (u^n - u^{n+1}) with K smoothed), reaction_local (the "
-                        "same with K unsmoothed) or implicit (K (u_p - u^{n+1}) of unsmoothed "
-                        "kernel fields: no time-step lag)",
-                        {"reaction", "implicit", "reaction_local"}, "reaction", &fluid_drag));
+                        "same with K unsmoothed), reaction_iterated (the exact reaction smoothed "
+                        "plus G [K (u^n - u^{n+1})], the fluid step retaken until converged) or "
+                        "implicit (K (u_p - u^{n+1}) of unsmoothed kernel fields: no time-step lag)",
+                        {"reaction", "implicit", "reaction_local", "reaction_iterated"}, "reaction",
+                        &fluid_drag));
   PetscOptionsEnd();
-  fluid_drag_ = fluid_drag == "implicit" ? FluidDrag::implicit
-                : fluid_drag == "reaction_local" ? FluidDrag::reaction_local
-                                                 : FluidDrag::reaction;
+  fluid_drag_ = fluid_drag == "implicit"            ? FluidDrag::implicit
+                : fluid_drag == "reaction_local"    ? FluidDrag::reaction_local
+                : fluid_drag == "reaction_iterated" ? FluidDrag::reaction_iterated
+                                                    : FluidDrag::reaction;
+  if (fluid_drag_ == FluidDrag::reaction_iterated) PetscCall(iterated_.set_from_options(comm));
   interpolation_ = name == "kernel" ? Interpolation::kernel : Interpolation::trilinear;
   implicit_displacement_ = displacement == "implicit";
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -93,6 +97,8 @@ PetscErrorCode MomentumExchange::setup(const CellLayout &layout) {
   PetscCall(VecDuplicate(vector_local_, &reaction_local_));
   PetscCall(VecZeroEntries(reaction_local_));
   PetscCall(smoother_.setup(layout));
+  if (fluid_drag_ == FluidDrag::reaction_iterated)
+    PetscCall(iterated_.setup(layout, vector_dm_, smoother_));
   PetscCall(log::event("CplSample", &sample_event_));
   PetscCall(log::event("CplDrag", &kick_event_));
   PetscCall(log::event("CplExchange", &exchange_event_));

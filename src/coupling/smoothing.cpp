@@ -1,10 +1,56 @@
 // Implicit-diffusion smoothing of exchange fields: see include/talus/coupling/smoothing.hpp.
 #include "talus/coupling/smoothing.hpp"
 
+#include <array>
+
 #include "talus/core/log.hpp"
 #include "talus/core/options.hpp"
 
 namespace talus::coupling {
+
+namespace {
+
+// Assembles I - sum_d w_d D_d, D_d the second difference along axis d without the 1/h^2: per
+// owned cell, -w_d for each neighbour along d that exists (wrap-around on periodic axes, none
+// through a wall) and 1 + w_d for it on the diagonal. Axes with w_d = 0 are left out.
+PetscErrorCode assemble_neighbour_operator(const CellLayout &layout,
+                                           const std::array<PetscReal, 3> &w, Mat matrix) {
+  PetscFunctionBeginUser;
+  PetscCall(MatZeroEntries(matrix));
+  const auto &s = layout.owned_start;
+  const auto &z = layout.owned_size;
+  for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
+        const PetscInt idx[3] = {i, j, k};
+        MatStencil row{};
+        row.i = i, row.j = j, row.k = k;
+        MatStencil cols[7];
+        PetscScalar vals[7];
+        PetscInt nc = 0;
+        PetscReal diag = 1.0;
+        for (int d = 0; d < 3; ++d) {
+          if (w[d] == 0.0) continue;
+          for (int side : {-1, 1}) {
+            const PetscInt q = idx[d] + side;
+            if (!layout.periodic[d] && (q < 0 || q >= layout.cells[d])) continue;  // wall
+            MatStencil col = row;
+            (d == 0 ? col.i : d == 1 ? col.j : col.k) = q;
+            cols[nc] = col;
+            vals[nc++] = -w[d];
+            diag += w[d];
+          }
+        }
+        cols[nc] = row;
+        vals[nc++] = diag;
+        PetscCall(MatSetValuesStencil(matrix, 1, &row, nc, cols, vals, ADD_VALUES));
+      }
+  PetscCall(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+}  // namespace
 
 Smoother::~Smoother() { (void)destroy(); }
 
@@ -46,43 +92,12 @@ PetscErrorCode Smoother::setup(const CellLayout &layout) {
                          layout.cells[1], layout.cells[2], m, n, p, 1, 1, lx, ly, lz, &dm_));
   PetscCall(DMSetUp(dm_));
   PetscCall(DMCreateMatrix(dm_, &matrix_));
-  PetscCall(MatZeroEntries(matrix_));
-
   // Off-diagonal weight -l^2/h^2 per neighbour that exists; the diagonal gets +l^2/h^2 for each,
   // so every column sums to 1 (conservation).
   std::array<PetscReal, 3> c{};
   for (int d = 0; d < 3; ++d)
     c[d] = layout.flat(d) ? 0.0 : length_ * length_ / (layout.spacing[d] * layout.spacing[d]);
-  const auto &s = layout.owned_start;
-  const auto &z = layout.owned_size;
-  for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
-    for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
-      for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
-        const PetscInt idx[3] = {i, j, k};
-        MatStencil row{};
-        row.i = i, row.j = j, row.k = k;
-        MatStencil cols[7];
-        PetscScalar vals[7];
-        PetscInt nc = 0;
-        PetscReal diag = 1.0;
-        for (int d = 0; d < 3; ++d) {
-          if (c[d] == 0.0) continue;
-          for (int side : {-1, 1}) {
-            const PetscInt q = idx[d] + side;
-            if (!layout.periodic[d] && (q < 0 || q >= layout.cells[d])) continue;  // wall
-            MatStencil col = row;
-            (d == 0 ? col.i : d == 1 ? col.j : col.k) = q;
-            cols[nc] = col;
-            vals[nc++] = -c[d];
-            diag += c[d];
-          }
-        }
-        cols[nc] = row;
-        vals[nc++] = diag;
-        PetscCall(MatSetValuesStencil(matrix_, 1, &row, nc, cols, vals, ADD_VALUES));
-      }
-  PetscCall(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
+  PetscCall(assemble_neighbour_operator(layout, c, matrix_));
 
   PetscCall(KSPCreate(comm, &ksp_));
   PetscCall(KSPSetOptionsPrefix(ksp_, "coupling_smoothing_"));
@@ -97,6 +112,16 @@ PetscErrorCode Smoother::setup(const CellLayout &layout) {
   PetscCall(DMCreateGlobalVector(dm_, &rhs_));
   PetscCall(VecDuplicate(rhs_, &component_));
   PetscCall(VecDuplicate(rhs_, &scalar_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Smoother::axis_average(const CellLayout &layout, int axis, Mat *filter) const {
+  PetscFunctionBeginUser;
+  PetscCheck(dm_, PETSC_COMM_SELF, PETSC_ERR_ORDER, "Smoother::setup must come before axis_average");
+  PetscCall(DMCreateMatrix(dm_, filter));
+  std::array<PetscReal, 3> w{};
+  if (!layout.flat(axis)) w[axis] = -0.25;
+  PetscCall(assemble_neighbour_operator(layout, w, *filter));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -391,10 +391,33 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
 
   // 5. The fluid step.
   PetscCall(PetscLogStagePush(fluid_stage_));
-  PetscCall(FluidBox::step(t, dt));
+  if (coupling_.fluid_step_iterated())
+    PetscCall(iterated_fluid_step(t, dt));
+  else
+    PetscCall(FluidBox::step(t, dt));
   PetscCall(PetscLogStagePop());
   ++steps_;
   PetscCall(after_step(t + dt));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CoupledBox::iterated_fluid_step(PetscReal t, PetscReal dt) {
+  auto &iterated = coupling_.iterated_drag();
+  PetscFunctionBeginUser;
+  // cell_velocity_ holds u^n (step 2); it then takes each take's answer.
+  const PetscReal implicit_viscosity =
+      fluid_.implicit_viscosity() ? flow::ViscousSolver::theta * mu_f_ : 0.0;
+  PetscCall(iterated.begin_step(coefficient_, fluid_fraction_, rho_f_, dt, implicit_viscosity,
+                                cell_velocity_, source_));
+  PetscCall(fluid_.keep_state());
+  for (bool done = false;;) {
+    PetscCall(fluid_.set_momentum_exchange(iterated.take_source(), coefficient_));
+    PetscCall(FluidBox::step(t, dt));
+    PetscCall(fluid_.cell_velocity(cell_velocity_));
+    PetscCall(iterated.correct(cell_velocity_, &done));
+    if (done) break;
+    PetscCall(fluid_.restore_state());
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -432,6 +455,11 @@ PetscErrorCode CoupledBox::progress(std::string *line) {
                 "  phi_max %.3f",
                 body_count(), substeps_, (double)phi_max_);
   *line += text;
+  if (coupling_.fluid_step_iterated()) {
+    std::snprintf(text, sizeof text, "  fluid takes %" PetscInt_FMT " (residual %.1e)",
+                  coupling_.iterated_drag().takes(), (double)coupling_.iterated_drag().residual());
+    *line += text;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

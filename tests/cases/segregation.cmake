@@ -80,6 +80,13 @@ foreach(step 1.4e-2 3.5e-3 8.75e-4)
   talus_segregation_step(segregation_step_${step} implicit ${step})
 endforeach()
 talus_segregation_step(segregation_local_step_3.5e-3 reaction_local 3.5e-3)
+# segregation_iterated_step_*: -coupling_fluid_drag reaction_iterated (the smoothed implicit
+# drag G [K (u^n - u^{n+1})], include/talus/coupling/smoothed_implicit_drag.hpp) at 7e-3 s and
+# at 1.4e-2 s (1.03e-2 s granted by the lid's CFL), against the same reaction run
+# (SegregationIteratedStep).
+foreach(step 7e-3 1.4e-2)
+  talus_segregation_step(segregation_iterated_step_${step} reaction_iterated ${step})
+endforeach()
 talus_segregation_step(segregation_reaction_step_8.75e-4 reaction 8.75e-4)
 add_test(NAME check.segregation_time_step
          COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=SegregationTimeStep.*)
@@ -93,3 +100,9 @@ set_tests_properties(check.segregation_local_step PROPERTIES
                      ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/segregation_reaction_step_8.75e-4;TALUS_LOCAL=${TALUS_TEST_OUTPUT}/segregation_local_step_3.5e-3"
                      LABELS "verification;slow"
                      FIXTURES_REQUIRED "segregation_local_step_3.5e-3;segregation_reaction_step_8.75e-4")
+add_test(NAME check.segregation_iterated_step
+         COMMAND $<TARGET_FILE:talus_check_tests> --gtest_filter=SegregationIteratedStep.*)
+set_tests_properties(check.segregation_iterated_step PROPERTIES
+                     ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/segregation_reaction_step_8.75e-4;TALUS_ITERATED=${TALUS_TEST_OUTPUT}/segregation_iterated_step_7e-3,${TALUS_TEST_OUTPUT}/segregation_iterated_step_1.4e-2"
+                     LABELS "verification;slow"
+                     FIXTURES_REQUIRED "segregation_iterated_step_7e-3;segregation_iterated_step_1.4e-2;segregation_reaction_step_8.75e-4")

@@ -2,7 +2,8 @@
 // exchange.hpp): -coupling_buoyancy pressure_gradient|archimedes|none x
 // -coupling_drag_integration explicit|implicit|exponential x -coupling_displacement
 // implicit|explicit, and (EveryFluidDrag, with smoothing over 2 cells) -coupling_fluid_drag
-// reaction|reaction_local|implicit. Over one fluid step of 10 DEM sub-steps, 60 spheres (every third frozen)
+// reaction|reaction_local|implicit|reaction_iterated (the last's S is reaction_local's; its
+// correction, summing to zero, is tested in coupling_iterated_drag_test.cpp). Over one fluid step of 10 DEM sub-steps, 60 spheres (every third frozen)
 // in a random flow with hydrostatic pressure:
 //     fluid loses  -sum_c S_c V_c dt_f
 //   = particles gain  sum_p [m_eff (v_end - v_start) - (F_pres + m g) dt_f]
@@ -132,7 +133,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values("pressure_gradient", "archimedes"),
                        ::testing::Values("implicit", "exponential"),
                        ::testing::Values("implicit", "explicit"),
-                       ::testing::Values("reaction", "reaction_local", "implicit")),
+                       ::testing::Values("reaction", "reaction_local", "implicit",
+                                         "reaction_iterated")),
     combination_name);
 
 }  // namespace

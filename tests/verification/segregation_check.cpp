@@ -346,3 +346,29 @@ TEST(SegregationLocalStep, ReproducesTheSmoothedReactionAtTheSmallStep) {
   EXPECT_LE(std::abs(d.fluid_ke), 0.01);
   EXPECT_LE(d.worst_bin, 0.05);
 }
+
+// SegregationIteratedStep: the smoothed reaction with its implicit part smoothed too
+// (-coupling_fluid_drag reaction_iterated, include/talus/coupling/smoothed_implicit_drag.hpp),
+// at 7e-3 s (8 times the reference step) and 1.4e-2 s (1.03e-2 s granted by the lid's CFL),
+// against the smoothed reaction at 8.75e-4 s (TALUS_OUTPUT; TALUS_ITERATED: the two runs,
+// tests/cases/segregation.cmake). At 7e-3 s the bounds of SegregationLocalStep: 3 % in drag, 5 %
+// in the grains' kinetic energy, 1 % in the liquid's, 5 % in every grain velocity bin of the
+// surface layer; measured drag +0.9 %, grain KE +3.0 %, liquid KE -0.0 %, worst bin 1 %. At
+// 1.03e-2 s, measured drag -3.5 %, grain KE -7.4 %, liquid KE -0.4 %, worst bin 6 % (held to
+// 5, 10, 1, 8 %; reaction_local there: -13.8 %, -37.8 %, +0.1 %, 40 %): what is left is the
+// first-order lag of the particles, which feel the fluid of the step's start.
+TEST(SegregationIteratedStep, ReproducesTheSmoothedReactionAtLargeSteps) {
+  const std::string runs = env("TALUS_ITERATED");
+  const auto comma = runs.find(',');
+  ASSERT_NE(comma, std::string::npos) << runs;
+  const RunDifference d7 = difference_from_reference(runs.substr(0, comma));
+  EXPECT_LE(std::abs(d7.drag), 0.03);
+  EXPECT_LE(std::abs(d7.particle_ke), 0.05);
+  EXPECT_LE(std::abs(d7.fluid_ke), 0.01);
+  EXPECT_LE(d7.worst_bin, 0.05);
+  const RunDifference d14 = difference_from_reference(runs.substr(comma + 1));
+  EXPECT_LE(std::abs(d14.drag), 0.05);
+  EXPECT_LE(std::abs(d14.particle_ke), 0.10);
+  EXPECT_LE(std::abs(d14.fluid_ke), 0.01);
+  EXPECT_LE(d14.worst_bin, 0.08);
+}

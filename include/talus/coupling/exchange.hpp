@@ -97,6 +97,14 @@
 //     spheres feel G u (the adjoint pair: conservative, fully implicit, lag-free on the fluid
 //     side) was tried and is another model again: drag on the tiny bed 10x the smoothed
 //     reaction's, the bed moving as a plug, and still 16-19 % off its own small step.
+//     -coupling_fluid_drag reaction_iterated keeps the paper's model and makes its implicit
+//     part exact: the fluid gets S + G [K (u^n - u^{n+1})] (K unsmoothed inside G: backward
+//     Euler of the smoothed reaction G [K (v - u)]), by retaking the fluid step with a lagged
+//     correction solved by GMRES over the takes (smoothed_implicit_drag.hpp; 11-17 takes per
+//     step on the Couette bed at 7e-3 to 1.4e-2 s). On the tiny sheared bed against reaction at
+//     8.75e-4 s: at 7e-3 s drag +0.9 %, grain kinetic energy +3.0 %, every surface bin within
+//     1 %; at 1.4e-2 s (1.03e-2 s granted by the lid's CFL) drag -3.5 %, grain kinetic energy
+//     -7.4 %, bins within 6 % (tests/cases/segregation.cmake, segregation_iterated_step_*).
 // A drag law used out of range (particles larger than the averaging length, solid fraction
 // above random close packing) is warned about once, naming the smoothing length or cell size
 // that would be in range (regime.hpp); an explicit drag step above 2 tau is refused.
@@ -104,7 +112,8 @@
 // Options: -drag_model, -coupling_drag_integration, -coupling_buoyancy,
 // -coupling_virtual_mass_coefficient (from the drag part); -coupling_void_fraction*,
 // -coupling_smoothing_length, -coupling_interpolation, -coupling_displacement,
-// -coupling_fluid_drag reaction|implicit (this part).
+// -coupling_fluid_drag reaction|implicit|reaction_local|reaction_iterated (this part; with
+// reaction_iterated also -coupling_iterated_rtol, -coupling_iterated_max_takes).
 // Covered by tests/unit/coupling_exchange_test.cpp (momentum balance to round-off; a sphere
 // settling through the whole path reaches the Schiller-Naumann terminal velocity; explicit
 // refusal).
@@ -120,6 +129,7 @@
 #include "talus/coupling/drag_integration.hpp"
 #include "talus/coupling/fluid_forces.hpp"
 #include "talus/coupling/interpolation.hpp"
+#include "talus/coupling/smoothed_implicit_drag.hpp"
 #include "talus/coupling/smoothing.hpp"
 #include "talus/coupling/void_fraction.hpp"
 #include "talus/dem/particles.hpp"
@@ -170,6 +180,11 @@ class MomentumExchange {
   DragIntegration &integration() { return integration_; }
   Interpolation &interpolation() { return interpolation_; }
   const drag::DragLaw &drag_law() const { return *drag_; }
+  // With -coupling_fluid_drag reaction_iterated: the fluid step is retaken with
+  // iterated_drag().take_source() until iterated_drag().correct says done (the scene's loop,
+  // smoothed_implicit_drag.hpp); exchange_fields then returns S and K as reaction_local.
+  bool fluid_step_iterated() const { return fluid_drag_ == FluidDrag::reaction_iterated; }
+  SmoothedImplicitDrag &iterated_drag() { return iterated_; }
   DM vector_dm() const { return vector_dm_; }  // dof 3, same layout as the cell DMDA
 
   // Step 1: fluid fraction into `fluid_fraction` (global, layout.dm) and its local copy.
@@ -249,7 +264,9 @@ class MomentumExchange {
   Vec3 step_impulse_ = Vec3::Zero(), last_step_impulse_ = Vec3::Zero();
   Vec3 step_fluid_impulse_ = Vec3::Zero(), last_step_fluid_impulse_ = Vec3::Zero();
   bool implicit_displacement_ = true;
-  enum class FluidDrag { reaction, implicit, reaction_local } fluid_drag_ = FluidDrag::reaction;
+  enum class FluidDrag { reaction, implicit, reaction_local, reaction_iterated };
+  FluidDrag fluid_drag_ = FluidDrag::reaction;
+  SmoothedImplicitDrag iterated_;  // with reaction_iterated only
 
   // Per-sphere work arrays (reused: no allocation once the count is stable).
   std::vector<PetscReal> beta_, eps_p_, reynolds_, diameter_, rho_, mu_, m_eff_, k_p_, scratch_;

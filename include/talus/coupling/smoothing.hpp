@@ -46,6 +46,13 @@ class Smoother {
   // Smooths each component of a global vector of a DMDA with the same layout and ncomp dof.
   PetscErrorCode smooth_components(Vec field, PetscInt ncomp);
   PetscInt iterations() const { return iterations_; }
+  // The assembled I - l^2 Lap_h (G^-1, sparse; on a star-stencil twin of the cell DMDA with the
+  // same ownership, so it multiplies the cell DMDA's global Vecs), after setup with l > 0.
+  Mat inverse_operator() const { return matrix_; }
+  // The same twin's [1/4, 1/2, 1/4] along `axis` (3/4 on the diagonal next to a wall): cell
+  // values averaged to the faces normal to the axis and back, as the staggered fluid does with
+  // what it is given per cell (smoothed_implicit_drag.hpp). Created; the caller destroys it.
+  PetscErrorCode axis_average(const CellLayout &layout, int axis, Mat *filter) const;
 
  private:
   PetscErrorCode destroy();

@@ -152,6 +152,12 @@ class Fluid {
   PetscErrorCode load_checkpoint(PetscViewer hdf5);
   // Identifies the grid a checkpoint's fields belong to (cells, box, periodic axes).
   std::string checkpoint_signature() const;
+  // In memory, for a step taken again with other exchange fields (the iterated smoothed drag,
+  // include/talus/coupling/smoothed_implicit_drag.hpp): keep_state copies what a checkpoint
+  // holds (src/flow/fluid_state.cpp); restore_state puts it back, so the next step() is the
+  // step from the kept state. Collective.
+  PetscErrorCode keep_state();
+  PetscErrorCode restore_state();
 
   const grid::Grid &grid() const { return *grid_; }
   const grid::Velocity &velocity() const { return u_; }  // global, one Vec per face DMDA
@@ -241,6 +247,17 @@ class Fluid {
   grid::Vec3 max_speed_{};
   PetscReal nu_max_ = 0.0;
   PetscReal cfl_ = 0.0, divergence_max_ = 0.0, kinetic_energy_ = 0.0;
+  // keep_state: copies of checkpoint_fields() in their order, and the counters.
+  struct KeptState {
+    KeptState() = default;
+    KeptState(const KeptState &) = delete;
+    KeptState &operator=(const KeptState &) = delete;
+    ~KeptState();
+    std::vector<Vec> fields;
+    PetscInt step = 0;
+    PetscReal dt_prev = 0.0;
+    bool porous = false, has_source = false, has_drag = false;
+  } kept_;
   PetscLogEvent advect_event_ = 0, viscous_event_ = 0, project_event_ = 0, turbulence_event_ = 0,
                 diagnostics_event_ = 0;
 };

@@ -19,7 +19,8 @@
 //      sampled again (no impulse is lost: the exchange balances to round-off on any ranks);
 //   4. fluid fraction from the new positions -> Fluid::set_fluid_fraction (eps^{n+1} of VANS
 //      continuity); exchange_fields -> Fluid::set_momentum_exchange (S + K (u^n - u^{n+1}));
-//   5. Fluid::step(dt_f).
+//   5. Fluid::step(dt_f) (with -coupling_fluid_drag reaction_iterated taken again until the
+//      smoothed implicit drag converges: iterated_fluid_step).
 // Time step: the fluid's limits (advective CFL, viscous) and a particle CFL: no sphere moves
 // more than -coupled_particle_cfl cells in one fluid step.
 // Gravity: the fluid's (-gravity, -channel_slope) is the DEM's too; a different -dem_gravity
@@ -137,6 +138,11 @@ class CoupledBox : public FluidBox {
   // Vecs of the grid's DMDAs, keeping what they hold between steps. The fluid's fields and
   // the box's are on the new layout already; the bodies migrate after this.
   virtual PetscErrorCode repartition_case() { return PETSC_SUCCESS; }
+
+  // Step 5 with -coupling_fluid_drag reaction_iterated: the fluid step taken again with the
+  // smoothed implicit drag's corrected source until it converges
+  // (include/talus/coupling/smoothed_implicit_drag.hpp).
+  PetscErrorCode iterated_fluid_step(PetscReal t, PetscReal dt);
 
   // Helpers for cases.
   PetscMPIInt rank() const { return decomposition_.rank(); }
