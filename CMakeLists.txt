@@ -10,7 +10,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g -DNDEBUG")
+# -fno-math-errno: nothing in Talus reads errno after a math call, and without it GCC guards
+# every sqrt with a compare and a branch to the library call that sets errno (three
+# instructions per square root, five square roots per DEM contact); results are unchanged.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g -DNDEBUG -fno-math-errno")
 # Opt-in: code for the CPU of the building machine (AVX2, ...). Off by default because such a
 # binary may not run on another machine (CI builds on a fresh one). -ffp-contract=off keeps GCC
 # from fusing a * b + c into FMA instructions, which round once instead of twice: so the native
