@@ -81,7 +81,7 @@ void rotate_anisotropic(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
   const Vec3 L = b.angular_momentum[i] + h * b.torque[i];
   b.angular_momentum[i] = L;
   const Vec3 &I = b.moments[i];
-  if (isotropic(I))
+  if (b.flags[i] & kIsotropic)
     b.angular_velocity[i] = L * (1.0 / I.x());
   else
     b.angular_velocity[i] = angular_velocity_of(b.orientation[i], L, I);
@@ -115,7 +115,7 @@ namespace {
   b.position[i] += dt * b.velocity[i];
   const Vec3 &I = b.moments[i];
   // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
-  if (isotropic(I)) {
+  if (b.flags[i] & kIsotropic) {
     rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt / I.x());
     return;
   }

@@ -65,10 +65,12 @@ PetscErrorCode ParticleStore::add_body(const NewBody &nb, PetscInt *index) {
   bodies_.template_index[b] = nb.template_index;
   bodies_.size_class[b] = nb.size_class;
   bodies_.material[b] = nb.material;
-  bodies_.flags[b] = nb.flags;
   bodies_.diameter[b] = d;
   bodies_.mass[b] = nb.density * t.unit_volume * d * d * d;
-  bodies_.principal_moments[b] = nb.density * std::pow(d, 5) * t.unit_principal_moments;
+  const Vec3 I = nb.density * std::pow(d, 5) * t.unit_principal_moments;
+  bodies_.principal_moments[b] = I;
+  const bool isotropic = I.x() == I.y() && I.y() == I.z();
+  bodies_.flags[b] = isotropic ? std::uint8_t(nb.flags | kIsotropic) : std::uint8_t(nb.flags & ~kIsotropic);
   bodies_.position[b] = nb.position;
   bodies_.velocity[b] = nb.velocity;
   bodies_.orientation[b] = nb.orientation.normalized();

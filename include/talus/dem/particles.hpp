@@ -41,6 +41,10 @@ namespace talus::dem {
 enum BodyFlag : std::uint8_t {
   kFrozen = 1u << 0,   // part of a fixed rough bed: never moves, still touches others
   kTracked = 1u << 1,  // counted by diagnostics (transport, tracking)
+  // Equal principal moments (spheres), set by add_body: the integrator turns such a body about
+  // omega = L / I in one piece, with no frame change (a flag, not a test of the three moments:
+  // that test cost 2.5 % of a pour's instructions, three times per body and step).
+  kIsotropic = 1u << 2,
 };
 
 // Globally unique key of a sphere, the same on every rank: body id and index in its template.
