@@ -556,6 +556,8 @@ PetscErrorCode Insertion::freeze_below(ParticleStore *store, PetscReal z, PetscI
     b.angular_momentum[i].setZero();
     ++local;
   }
+  // The neighbour list keeps each pair's effective mass, which freezing changes.
+  if (local > 0) store->mark_layout_changed();
   PetscCallMPI(MPI_Allreduce(&local, frozen, 1, MPIU_INT, MPI_SUM, comm_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

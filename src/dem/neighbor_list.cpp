@@ -267,6 +267,17 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
       }
     }
   }
+  pair_constants.resize(first.size());
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const PetscInt i = first[k], j = second[k], bi = s.body[i], bj = s.body[j];
+    const PetscReal ri = s.radius[i], rj = s.radius[j];
+    PairConstants &c = pair_constants[k];
+    c.effective_radius = ri * rj / (ri + rj);
+    c.effective_mass = (b.flags[bi] & kFrozen)   ? b.mass[bj]
+                       : (b.flags[bj] & kFrozen) ? b.mass[bi]
+                                                 : b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
+    c.spheres = b.sphere_count[bi] == 1 && b.sphere_count[bj] == 1;
+  }
   pair_history.assign(first.size(), ContactHistory{});
   reference_keys_.resize(n);
   for (PetscInt i = 0; i < n; ++i) reference_keys_[i] = sphere_key(b.id[s.body[i]], s.local[i]);

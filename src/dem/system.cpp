@@ -137,13 +137,13 @@ void DemSystem::batch_entry(std::size_t n, const ContactGeometry &c, const PairP
 }
 
 std::size_t DemSystem::gather_pairs(std::size_t begin, std::size_t end, bool rolling) {
-  const ContactColumns columns(particles_);
+  const ContactColumns columns(particles_, neighbors_);
   NeighborList &nl = neighbors_;
   ContactGeometry c;
   std::size_t n = 0;
   for (std::size_t k = begin; k < end; ++k) {
     const PetscInt i = nl.first[k], j = nl.second[k];
-    if (!columns.pair(i, j, &c)) {
+    if (!columns.pair(k, i, j, &c)) {
       nl.pair_history[k] = ContactHistory{};
       continue;
     }
@@ -154,7 +154,7 @@ std::size_t DemSystem::gather_pairs(std::size_t begin, std::size_t end, bool rol
 }
 
 std::size_t DemSystem::gather_walls(std::size_t begin, std::size_t end, bool rolling) {
-  const ContactColumns columns(particles_);
+  const ContactColumns columns(particles_, neighbors_);
   NeighborList &nl = neighbors_;
   ContactGeometry c;
   std::size_t n = 0;
@@ -176,7 +176,7 @@ void DemSystem::apply_contacts(std::size_t n, bool walls, bool rolling, PetscRea
   contact_->compute(batch_, dt);
   cohesion_->compute(batch_);
   rolling_->compute(batch_, dt);
-  const ContactColumns columns(particles_);
+  const ContactColumns columns(particles_, neighbors_);
   ContactHistory *kept = walls ? neighbors_.wall_history.data() : neighbors_.pair_history.data();
   (walls ? stats_.wall_contacts : stats_.sphere_contacts) += static_cast<PetscInt>(n);
   for (std::size_t c = 0; c < n; ++c) {
@@ -196,7 +196,7 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   const bool rolling = rolling_->adds_torque();
   if (!rolling && !cohesion_->adds_force()) {
     // The law is the only stage: no batch (contact_pass.hpp).
-    ContactPass pass{ContactColumns(particles_), neighbors_, walls_, materials_, stats_};
+    ContactPass pass{ContactColumns(particles_, neighbors_), neighbors_, walls_, materials_, stats_};
     contact_->fused_pass(pass, dt);
   } else {
     // Room for a whole chunk; the batch keeps its storage between steps.

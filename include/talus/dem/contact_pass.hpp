@@ -50,29 +50,29 @@ struct ContactGeometry {
 // Raw columns of the particle store for the contact loops: Eigen's SSE stores may alias
 // anything, so through the vectors every store would reload every column's data pointer.
 struct ContactColumns {
-  explicit ContactColumns(ParticleStore &store)
-      : sphere_position(store.spheres().position.data()), radius(store.spheres().radius.data()),
+  ContactColumns(ParticleStore &store, const NeighborList &neighbors)
+      : pair_constants(neighbors.pair_constants.data()),
+        sphere_position(store.spheres().position.data()), radius(store.spheres().radius.data()),
         body_of(store.spheres().body.data()), material(store.spheres().material.data()),
         body_position(store.bodies().position.data()), velocity(store.bodies().velocity.data()),
         angular_velocity(store.bodies().angular_velocity.data()), mass(store.bodies().mass.data()),
-        flags(store.bodies().flags.data()), sphere_count(store.bodies().sphere_count.data()),
         force(store.bodies().force.data()), torque(store.bodies().torque.data()) {}
 
-  // Geometry of the candidate pair (i, j); false when the spheres do not touch.
-  [[gnu::always_inline]] bool pair(PetscInt i, PetscInt j, ContactGeometry *c) const {
+  // Geometry of candidate pair k, spheres (i, j); false when the spheres do not touch.
+  [[gnu::always_inline]] bool pair(std::size_t k, PetscInt i, PetscInt j, ContactGeometry *c) const {
     const Vec3 d = sphere_position[i] - sphere_position[j];
     const PetscReal ri = radius[i], rj = radius[j], reach = ri + rj;
     const PetscReal dist2 = d.squaredNorm();
     if (dist2 >= reach * reach) return false;
-    // Divisions are slow: the normal takes one (not three), the reduced mass one (not three).
+    // Divisions are slow: the normal takes one (not three); R* and m* come with the list.
     const PetscReal dist = std::sqrt(dist2), gap = reach - dist;
     const PetscInt bi = body_of[i], bj = body_of[j];
     const Vec3 nk = d * (1.0 / dist);
     const PetscReal arm_i = ri - 0.5 * gap;
+    const NeighborList::PairConstants &constants = pair_constants[k];
     c->normal = nk;
     c->overlap = gap;
-    // Ghost bodies have sphere_count 0 (the general case).
-    c->spheres = sphere_count[bi] == 1 && sphere_count[bj] == 1;
+    c->spheres = constants.spheres;  // ghost bodies have sphere_count 0 (the general case)
     if (c->spheres) {
       // Each sphere's centre is its body's centre of mass: with lever arms -arm_i n and
       // arm_j n the velocity of the contact point takes one cross product instead of two
@@ -88,12 +88,8 @@ struct ContactColumns {
       c->velocity = velocity[bi] + angular_velocity[bi].cross(c->lever_i) - velocity[bj] -
                     angular_velocity[bj].cross(c->lever_j);
     }
-    c->effective_radius = ri * rj / reach;
-    // Infinite mass for frozen bodies: the other body sees a fixed obstacle (the list holds no
-    // pair of two frozen bodies).
-    c->effective_mass = (flags[bi] & kFrozen)   ? mass[bj]
-                        : (flags[bj] & kFrozen) ? mass[bi]
-                                                : mass[bi] * mass[bj] / (mass[bi] + mass[bj]);
+    c->effective_radius = constants.effective_radius;
+    c->effective_mass = constants.effective_mass;
     c->body_i = bi;
     c->body_j = bj;
     return true;
@@ -137,14 +133,13 @@ struct ContactColumns {
     torque[c.body_j] += torque_j ? Vec3(c.lever_j.cross(-f) + *torque_j) : c.lever_j.cross(-f);
   }
 
+  const NeighborList::PairConstants *pair_constants;
   const Vec3 *sphere_position;
   const PetscReal *radius;
   const PetscInt *body_of;
   const std::int32_t *material;
   const Vec3 *body_position, *velocity, *angular_velocity;
   const PetscReal *mass;
-  const std::uint8_t *flags;
-  const std::int32_t *sphere_count;
   Vec3 *force, *torque;
 };
 
@@ -178,7 +173,7 @@ struct ContactPass {
     const std::size_t npairs = neighbors.first.size();
     for (std::size_t k = 0; k < npairs; ++k) {
       const PetscInt i = first[k], j = second[k];
-      if (!columns.pair(i, j, &c)) {
+      if (!columns.pair(k, i, j, &c)) {
         pair_history[k] = ContactHistory{};
         continue;
       }

@@ -95,8 +95,21 @@ class NeighborList {
   // Adds records (from pack_history on any rank); the next build attaches them.
   void unpack_history(std::span<const HistoryRecord> records);
 
-  // Sphere-sphere candidates (sphere indices) and their history.
+  // What the contact of a sphere-sphere candidate needs that stays fixed while the list holds
+  // it (radii, masses, frozen flags and bodies change only with the layout, which rebuilds the
+  // list), found once per build instead of once per touching pair and step: two divisions and
+  // the frozen and clump tests (callgrind, 1000-sphere pour: 1.4 % fewer instructions).
+  //   effective_radius R* = r_i r_j / (r_i + r_j)
+  //   effective_mass   m* = m_i m_j / (m_i + m_j), or the other body's mass if one is frozen
+  //                    (a fixed obstacle; the list holds no pair of two frozen bodies)
+  //   spheres          both bodies are single spheres (see ContactGeometry)
+  struct PairConstants {
+    PetscReal effective_radius, effective_mass;
+    bool spheres;
+  };
+  // Sphere-sphere candidates (sphere indices), their constants and their history.
   std::vector<PetscInt> first, second;
+  std::vector<PairConstants> pair_constants;
   std::vector<ContactHistory> pair_history;
   // Sphere-wall candidates and their history.
   std::vector<PetscInt> wall_sphere;
