@@ -538,17 +538,18 @@ PetscErrorCode Fluid::predict(PetscReal dt) {
         u(p) += dt * rate;
         return;
       }
-      // eps_f rho_f (u* - u^n) / dt = eps_f rho_f rate + S_f + K_f (u^n - u*) [+ eps_f L u].
+      // Per unit fluid volume: rho_f (u* - u^n) / dt = rho_f rate + s_f + D_f (u^n - u*)
+      // [+ L u], s_f and D_f the half cells' S / eps and K / eps at the face (pressure.hpp).
       const Index m = shifted(p, c, -1);
-      const PetscReal eps_f = face.mean(face.eps, p, c), rho_f = face.mean(face.rho, p, c);
-      const PetscReal source = S ? 0.5 * (S[p[2]][p[1]][p[0]][c] + S[m[2]][m[1]][m[0]][c]) : 0.0;
-      const PetscReal drag = face.drag.a ? face.mean(face.drag, p, c) : 0.0;
+      const PetscReal rho_f = face.mean(face.rho, p, c);
+      const PetscReal source =
+          S ? face.per_fluid_volume(S[m[2]][m[1]][m[0]][c], S[p[2]][p[1]][p[0]][c], p, c) : 0.0;
+      const PetscReal drag = face.drag_rate(p, c);
       if (implicit_viscous_) {
-        right(p) = rho_f * (u(p) + dt * rate) + dt * (source + drag * u(p)) / eps_f;
+        right(p) = rho_f * (u(p) + dt * rate) + dt * (source + drag * u(p));
         return;
       }
-      const PetscReal mass = eps_f * rho_f;
-      u(p) = (mass * (u(p) + dt * rate) + dt * (source + drag * u(p))) / (mass + dt * drag);
+      u(p) = (rho_f * (u(p) + dt * rate) + dt * (source + drag * u(p))) / (rho_f + dt * drag);
     });
     if (implicit_viscous_) {
       PetscCall(DMDAVecGetArrayRead(dm, u_local_[c], &u_old.a));
@@ -667,19 +668,33 @@ PetscErrorCode Fluid::project(PetscReal dt, bool implicit_drag) {
 
 PetscErrorCode Fluid::cell_velocity(Vec out) const {
   std::array<View, 3> u;
+  View eps;
   PetscScalar ****v;
   Box cells;
   PetscFunctionBeginUser;
+  DM cell = grid_->cell_dm();
   PetscCall(grid_->velocity_to_local(u_, u_local_));
-  PetscCall(owned_box(grid_->cell_dm(), &cells));
+  PetscCall(owned_box(cell, &cells));
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecGetArrayRead(grid_->face_dm(c), u_local_[c], &u[c].a));
+  if (porous_) {
+    PetscCall(grid_->scalar_to_local(eps_, eps_local_, grid::ScalarBc::zero_gradient));
+    PetscCall(DMDAVecGetArrayRead(cell, eps_local_, &eps.a));
+  }
   PetscCall(DMDAVecGetArrayDOF(vector_dm_, out, &v));
   for_each(cells, [&](const Index &q) {
-    for (int c = 0; c < 3; ++c)
-      v[q[2]][q[1]][q[0]][c] = 0.5 * (u[c](q) + u[c](shifted(q, c, 1)));
+    for (int c = 0; c < 3; ++c) {
+      const Index hi = shifted(q, c, 1);
+      v[q[2]][q[1]][q[0]][c] =
+          porous_ ? 0.25 *
+                        ((eps(shifted(q, c, -1)) + eps(q)) * u[c](q) +
+                         (eps(q) + eps(hi)) * u[c](hi)) /
+                        eps(q)
+                  : 0.5 * (u[c](q) + u[c](hi));
+    }
   });
   PetscCall(DMDAVecRestoreArrayDOF(vector_dm_, out, &v));
+  if (porous_) PetscCall(DMDAVecRestoreArrayRead(cell, eps_local_, &eps.a));
   for (int c = 0; c < 3; ++c)
     PetscCall(DMDAVecRestoreArrayRead(grid_->face_dm(c), u_local_[c], &u[c].a));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -27,14 +27,15 @@
 // distance, and the bed's own porosity there, the mean of the layers' fluid fractions weighted
 // as the faces between the two centres see them (1/2, 1, ..., 1, 1/2). The bed's fluidisation
 // condition there is this gradient reaching the submerged weight per volume
-// (1 - eps) (rho_p - rho_f) |g|. It leaves out the bed's two ends, which cells of two diameters
-// do not resolve: the fluid fraction jumps there from the packing's to 1 within a cell, and the
-// face between a packed and a clear cell takes the mean of the two cells' fluid fraction and
-// drag coefficient, so it carries about (eps / eps_face)^2 ~ 0.3 of the drag of the half cell
-// of packing it holds. Measured (U = 2.4 mm/s, cases/verification/fluidised-bed): the whole-bed
-// drop misses 5.2-5.9 Pa, 15-17 % of the in-bed gradient times the bed height, 2.1-2.6 Pa at
-// the distributor and 2.5-3.4 Pa at the surface, whatever fraction of its top cell the bed
-// fills (0.29-0.93 with 1000-1200 spheres): a loss per end, not the top cell's fill.
+// (1 - eps) (rho_p - rho_f) |g|. It leaves out the bed's two ends, where the fluid fraction
+// jumps from the packing's to 1 within a cell: the face between a packed and a clear cell
+// carries the drag of the half cell of packing it holds (include/talus/flow/pressure.hpp,
+// FaceCoefficients), but the distributor's layer packs looser (eps 0.40 against 0.38) and the
+// partly filled top cell spreads its grains over the cell. Measured (U = 2.4 mm/s,
+// cases/verification/fluidised-bed): the whole-bed drop is 0.944 of the in-bed gradient times
+// the packing's height (solid volume over the in-bed solid fraction), 2.15 Pa short of 38.7;
+// 0.856 (5.3 Pa short) while the face took the mean of the cells' fluid fraction and drag
+// coefficient, which carried (eps / eps_face)^2 ~ 0.3 of that half cell's drag.
 //
 // Options: -fluidised_bed_floor_layers n (default 2), -fluidised_bed_probe_layer k (default the
 // top cell layer), -fluidised_bed_bed_layers k0,k1 (default n+1,n+5; their centres must lie

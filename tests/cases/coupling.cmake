@@ -43,7 +43,9 @@ endforeach()
 # Liquid-fluidised bed: fixed-bed runs at 0.3 and 0.6 u_mf (Wen & Yu) and a fluidised run at 1.5
 # u_mf; the check (on the last run): the in-bed pressure gradient against Ergun at the bed's own
 # porosity within 5 %, u_mf where it carries the bed's weight within 15 % of Wen & Yu and 5 % of
-# Ergun's, from the whole-bed drop within 20 %. About 18 s CPU each.
+# Ergun's, from the whole-bed drop within 15 % too (measured +1.7 %; +15.4 % before the
+# exchange at a porosity step was taken per unit fluid volume of the half cells,
+# include/talus/flow/pressure.hpp). About 18 s CPU each.
 foreach(U 2.4e-3 4.8e-3 12e-3)
   talus_add_case(NAME fluidised_bed_U${U} ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts
                  -bc_zmin_velocity 0,0,${U} LABELS verification)
@@ -54,9 +56,8 @@ set_tests_properties(check.fluidised_bed PROPERTIES
                      ENVIRONMENT "${TALUS_TEST_ENV};TALUS_OUTPUT=${TALUS_TEST_OUTPUT}/fluidised_bed_U12e-3"
                      LABELS verification
                      FIXTURES_REQUIRED "fluidised_bed_U2.4e-3;fluidised_bed_U4.8e-3;fluidised_bed_U12e-3")
-# The bed twice as tall (tall.opts: 2200 spheres, 36 cells): its unresolved ends weigh half as
-# much, and the whole-bed drop gives u_mf within 15 % of Wen & Yu too (besides the in-bed
-# references). About 40 s CPU each.
+# The bed twice as tall (tall.opts: 2200 spheres, 36 cells): the same checks, whole-bed u_mf
+# within 15 % of Wen & Yu (measured -4.6 %). About 40 s CPU each.
 foreach(U 2.4e-3 4.8e-3)
   talus_add_case(NAME fluidised_bed_tall_U${U}
                  ARGS -options_file ${_cpl}/fluidised-bed/fluidised_bed.opts

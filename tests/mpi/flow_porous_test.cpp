@@ -15,6 +15,9 @@
 //    alone) blows up, as it must;
 //  - BedPressureGradientIsTheDrag: plug flow through a fixed bed touching the inflow:
 //    u = U / eps, dphi/dx = -K u / eps to 1e-9;
+//  - PorousStepDropIsTheBedsDrag: a bed of eps 0.383 between clear liquid (a porosity step at
+//    both ends, a partly filled top cell): the pressure drop is sum_c h K_c U / eps_c^2, the
+//    cells' drag, to 1e-9 (it was 10 % short: the face means of S, K and eps);
 //  - MomentumBalanceOneStep: the fluid momentum change over a step equals
 //    dt V sum_faces (S_f + K_f (u^n - u^{n+1})) to round-off (1e-12 relative), and to the
 //    viscous solver tolerance with -flow_viscous implicit (1e-11 relative).
@@ -246,25 +249,37 @@ TEST(FlowPorous, TimeVaryingFractionContinuity) {
 
 namespace {
 
-// `steps` steps of dt against fixed particles (zero velocity) of uniform drag coefficient K:
-// each step the coupling hands the fluid S = -K u^n (the reaction to the drag K u^n it computed
-// on the particles) and, unless `explicit_only`, K.
-void steps_against_fixed_particles(talus::flow::Fluid &fluid, PetscReal K, PetscReal dt,
+// `steps` steps of dt against fixed particles (zero velocity) of drag coefficient field
+// `coefficient` (cells): each step the coupling hands the fluid S = -K u^n (the reaction to the
+// drag K u^n it computed on the particles from the cell velocity; -coupling_fluid_drag implicit
+// hands the same for fixed particles, its lumping term) and, unless `explicit_only`, K.
+void steps_against_fixed_particles(talus::flow::Fluid &fluid, Vec coefficient, PetscReal dt,
                                    int steps, bool explicit_only) {
-  Vec source, coefficient, cell_velocity;
+  Vec source, cell_velocity, k;
   DMCreateGlobalVector(fluid.vector_dm(), &source);
   DMCreateGlobalVector(fluid.vector_dm(), &cell_velocity);
-  DMCreateGlobalVector(fluid.grid().cell_dm(), &coefficient);
-  VecSet(coefficient, K);
+  VecDuplicate(cell_velocity, &k);  // K in each component
+  for (int c = 0; c < 3; ++c) VecStrideScatter(coefficient, c, k, INSERT_VALUES);
   for (int n = 0; n < steps; ++n) {
     EXPECT_EQ(fluid.cell_velocity(cell_velocity), 0);
-    VecAXPBY(source, -K, 0.0, cell_velocity);
+    VecPointwiseMult(source, k, cell_velocity);
+    VecScale(source, -1.0);
     EXPECT_EQ(fluid.set_momentum_exchange(source, explicit_only ? nullptr : coefficient), 0);
     EXPECT_EQ(fluid.step(dt), 0);
   }
+  VecDestroy(&k);
   VecDestroy(&source);
-  VecDestroy(&coefficient);
   VecDestroy(&cell_velocity);
+}
+
+// The same with a uniform K.
+void steps_against_fixed_particles(talus::flow::Fluid &fluid, PetscReal K, PetscReal dt,
+                                   int steps, bool explicit_only) {
+  Vec coefficient;
+  DMCreateGlobalVector(fluid.grid().cell_dm(), &coefficient);
+  VecSet(coefficient, K);
+  steps_against_fixed_particles(fluid, coefficient, dt, steps, explicit_only);
+  VecDestroy(&coefficient);
 }
 
 // A uniform body force g_x against fixed particles of drag coefficient K (above). Returns the
@@ -310,6 +325,33 @@ TEST(FlowPorous, StiffDragSteadyVelocity) {
   EXPECT_GT(explicit_speed, 1e6 * expected);
 }
 
+namespace {
+
+// The pressure of every cell in natural order (x fastest), on every rank.
+std::vector<double> natural_pressure(const talus::flow::Fluid &fluid) {
+  DM cell = fluid.grid().cell_dm();
+  Vec natural, all;
+  VecScatter to_all;
+  DMDACreateNaturalVector(cell, &natural);
+  DMDAGlobalToNaturalBegin(cell, fluid.pressure(), INSERT_VALUES, natural);
+  DMDAGlobalToNaturalEnd(cell, fluid.pressure(), INSERT_VALUES, natural);
+  VecScatterCreateToAll(natural, &to_all, &all);
+  VecScatterBegin(to_all, natural, all, INSERT_VALUES, SCATTER_FORWARD);
+  VecScatterEnd(to_all, natural, all, INSERT_VALUES, SCATTER_FORWARD);
+  const PetscScalar *a;
+  PetscInt n;
+  VecGetSize(all, &n);
+  VecGetArrayRead(all, &a);
+  std::vector<double> p(a, a + n);
+  VecRestoreArrayRead(all, &a);
+  VecScatterDestroy(&to_all);
+  VecDestroy(&all);
+  VecDestroy(&natural);
+  return p;
+}
+
+}  // namespace
+
 // Plug flow of superficial velocity U through a fixed bed (eps = 0.5 up to the inflow, uniform
 // K, S = -K u^n): the interstitial u = U / eps, and the pressure gradient is the drag,
 // dphi/dx = -K u / eps, whatever K dt / (eps rho) (here 100): the projection carries K.
@@ -324,31 +366,13 @@ void bed_pressure_gradient() {
   EXPECT_EQ(f.fluid.initialize(), 0);
   steps_against_fixed_particles(f.fluid, K, dt, 3, false);
   // The gradient between cells 4 and 11 (away from the inflow and outflow sides).
-  Vec natural;
-  DMDACreateNaturalVector(f.grid.cell_dm(), &natural);
-  DMDAGlobalToNaturalBegin(f.grid.cell_dm(), f.fluid.pressure(), INSERT_VALUES, natural);
-  DMDAGlobalToNaturalEnd(f.grid.cell_dm(), f.fluid.pressure(), INSERT_VALUES, natural);
-  PetscScalar p4 = 0, p11 = 0;
-  {
-    VecScatter to_zero;
-    Vec all;
-    VecScatterCreateToAll(natural, &to_zero, &all);
-    VecScatterBegin(to_zero, natural, all, INSERT_VALUES, SCATTER_FORWARD);
-    VecScatterEnd(to_zero, natural, all, INSERT_VALUES, SCATTER_FORWARD);
-    const PetscScalar *a;
-    VecGetArrayRead(all, &a);
-    p4 = a[4];
-    p11 = a[11];
-    VecRestoreArrayRead(all, &a);
-    VecScatterDestroy(&to_zero);
-    VecDestroy(&all);
-  }
+  const auto p = natural_pressure(f.fluid);
+  const double p4 = p[4], p11 = p[11];
   const double gradient = (p11 - p4) / (7 * f.grid.spacing()[0]);
   const double expected = -K * (U / eps) / eps;
   PetscPrintf(PETSC_COMM_WORLD, "bed: dphi/dx = %.12g Pa/m, -K u / eps = %.12g (rel. %.1e)\n",
               gradient, expected, std::abs(gradient / expected - 1));
   EXPECT_NEAR(gradient, expected, 1e-9 * std::abs(expected));
-  VecDestroy(&natural);
 }
 
 }  // namespace
@@ -362,6 +386,76 @@ TEST(FlowPorous, BedPressureGradientIsTheDrag) {
   for (const char *viscous : {"explicit", "implicit"}) {
     ScopedOptions v{{"-flow_viscous", viscous}};
     bed_pressure_gradient();
+  }
+}
+
+namespace {
+
+// A bed at a porosity step (the fluidised bed's column, cases/verification/fluidised-bed, in
+// x): clear liquid, seven cells of packing (eps_b = 0.383, Ergun's viscous coefficient
+// K_b = 150 (1 - eps_b)^2 mu / (eps_b d^2) of 1 mm spheres), one cell 30 % filled (eps and K of
+// that share of packing) and clear liquid again, superficial velocity U through it. Steady, the
+// drag in each cell per unit fluid volume, K_c (U / eps_c) / eps_c, is carried by the pressure:
+// the drop from the first to the last cell is exactly
+//     sum_c h K_c U / eps_c^2,
+// Ergun's gradient times the packing's height plus the top cell's share. Returns the drop over
+// that, less 1.
+double porous_step_drop_error() {
+  const PetscReal mu = 1e-3, d = 1e-3, U = 2.4e-3, eps_b = 0.383, fill = 0.3, dt = 2e-4;
+  const PetscReal K_b = 150 * (1 - eps_b) * (1 - eps_b) * mu / (eps_b * d * d);
+  FluidOnGrid f;
+  EXPECT_EQ(f.setup(PETSC_COMM_WORLD), 0);
+  const auto &g = f.grid;
+  const PetscReal h = g.spacing()[0];
+  auto layer = [&](const Vec3 &x) { return static_cast<int>(std::floor(x[0] / h)); };
+  auto eps = [&](const Vec3 &x) {
+    const int i = layer(x);
+    return i >= 2 && i <= 8 ? eps_b : i == 9 ? 1 - fill * (1 - eps_b) : 1.0;
+  };
+  auto drag = [&](const Vec3 &x) {
+    const int i = layer(x);
+    return i >= 2 && i <= 8 ? K_b : i == 9 ? fill * K_b : 0.0;
+  };
+  EXPECT_EQ(set_fraction(f, eps), 0);
+  Vec K;
+  DMCreateGlobalVector(g.cell_dm(), &K);
+  EXPECT_EQ(f.fluid.set_cell_field(K, drag), 0);
+  EXPECT_EQ(f.fluid.initialize(), 0);
+  steps_against_fixed_particles(f.fluid, K, dt, 6, false);
+  VecDestroy(&K);
+  double expected = 0.0;
+  for (PetscInt i = 0; i < g.cells()[0]; ++i) {
+    const Vec3 x{g.cell_centre(0, i), 0, 0};
+    expected += h * drag(x) * U / (eps(x) * eps(x));
+  }
+  const auto p = natural_pressure(f.fluid);
+  const double drop = p[0] - p[g.cells()[0] - 1];
+  PetscPrintf(PETSC_COMM_WORLD,
+              "porous step: drop %.12g Pa, sum h K U / eps^2 = %.12g Pa (rel. %.2e)\n", drop,
+              expected, drop / expected - 1);
+  return drop / expected - 1;
+}
+
+}  // namespace
+
+// The exchange at a porosity step (pressure.hpp, FaceCoefficients; Fluid::cell_velocity): the
+// drop through a bed is its drag, to 1e-9 with explicit viscosity (the Poisson tolerance;
+// inertia, rho u^2 / 2 through the step, is left out with rho = 1; measured 8e-14) and 1e-6 with
+// implicit viscosity (measured 1.5e-7, 5e-6 Pa, the same after 6, 20 and 60 steps). Before, the
+// face took mean(S) / mean(eps) and mean(K) / mean(eps) and the cell velocity the mean of its
+// two faces: 31.03 Pa of 34.47, -10.0 % (3.45 Pa lost at the bed's two ends), with either
+// viscous treatment.
+TEST(FlowPorous, PorousStepDropIsTheBedsDrag) {
+  ScopedOptions o{{"-grid_cells", "24,4,1"},        {"-domain_length", "0.048,0.008,0.002"},
+                  {"-bc_xmin", "inflow"},           {"-bc_xmin_velocity", "2.4e-3,0,0"},
+                  {"-bc_xmax", "outflow"},          {"-bc_ymin", "slip"},
+                  {"-bc_ymax", "slip"},             {"-bc_zmin", "periodic"},
+                  {"-bc_zmax", "periodic"},         {"-gravity", "0,0,0"},
+                  {"-fluid_rho", "1"},              {"-fluid_mu", "1e-3"}};
+  for (const char *viscous : {"explicit", "implicit"}) {
+    ScopedOptions v{{"-flow_viscous", viscous}};
+    const double tolerance = std::string(viscous) == "explicit" ? 1e-9 : 1e-6;
+    EXPECT_NEAR(porous_step_drop_error(), 0.0, tolerance) << viscous;
   }
 }
 

@@ -25,19 +25,23 @@
 //    solver), and within 5 % of Ergun's u_mf at the bed's porosity, where Ergun's gradient
 //    equals the submerged weight per volume (observed +2.3 %: the gradient's -2.5 %).
 //    The whole-bed drop (plenum to above the bed) intersected with the submerged weight per
-//    area W / A gives u_mf within 20 % (observed +15.4 %; +8 to +9 % while the DEM step let the
-//    bed jitter and compact, before the dashpot limit of src/dem/system.cpp): the bed's two
-//    ends are not resolved by cells of two diameters and lose 5.2-5.9 Pa of its 36 Pa at
-//    U = 2.4 mm/s (2.1-2.6 Pa at the distributor, 2.5-3.4 Pa at the surface), whatever fraction
-//    (0.29-0.93) of its top cell the bed fills; a bed twice as tall loses 4.4 Pa of 77 (drop
-//    0.94 of the in-bed gradient times the bed height, against 0.85), so this error falls as
-//    1 / (bed height in cells) (src/scene/fluidised_bed.cpp);
-//    that taller bed (cases/verification/fluidised-bed/tall.opts, 14.5 cell layers against 7.3)
-//    passes the same in-bed checks (gradient +0.2 % and -1.8 % from Ergun, u_mf -2.3 % from Wen
-//    & Yu and +1.8 % from Ergun's) and its whole-bed drop gives u_mf within 15 % of Wen & Yu
-//    (observed +1.3 %; +5.5 % from Ergun's at its porosity 0.381, +18 % for the short bed);
-//    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 0.965;
-//    the in-bed gradient 1.024 of the weight per volume);
+//    area W / A gives u_mf within 15 % too (observed +1.7 %). It was +15.4 % (bound 20 %) while
+//    the faces between a packed and a clear cell took the mean of the two cells' S, K and eps
+//    and cells the mean of their faces' velocity: the bed's two ends then lost 5.3 Pa of
+//    36.8 Pa at U = 2.4 mm/s (drop 0.856 of the in-bed gradient times the packing's height,
+//    the solid volume over the in-bed solid fraction); with the exchange per unit fluid volume
+//    of the half cells (include/talus/flow/pressure.hpp, FaceCoefficients;
+//    tests/mpi/flow_porous_test.cpp, PorousStepDropIsTheBedsDrag) 0.944 (2.15 Pa missing: the
+//    distributor's looser layer, eps 0.40 against 0.377, and the partly filled top cell);
+//    the bed twice as tall (cases/verification/fluidised-bed/tall.opts, 14.5 cell layers
+//    against 7.3) passes the same checks: in-bed gradient +0.4 % and +0.7 % from Ergun, u_mf
+//    -6.5 % from Wen & Yu and +0.1 % from Ergun's at its porosity 0.377, from the whole-bed
+//    drop -4.6 % (drop over gradient times height 1.02 and 0.97; 0.95 and 0.92 before);
+//    the standard bed: in-bed gradient -1.7 % and -0.3 % from Ergun, u_mf -3.5 % from Wen &
+//    Yu and +1.7 % from Ergun's at its porosity 0.379 (the pour's packing scatter moves these
+//    by a few %: -2.5 %, +0.1 % and +2.3 % before the face change, porosity 0.383);
+//    at 1.5 times it the bed is fluidised, its pressure drop W / A within 10 % (observed 1.006;
+//    the in-bed gradient 0.993 of the weight per volume; 0.965 and 1.024 before);
 //  - every coupled case: the momentum the fluid receives in a step, sum_c S_c V_c dt, is minus
 //    the drag impulse the particles received, to round-off: 1e-11 relative, the rounding of sums
 //    over 10^3-10^4 spheres and cells (observed 3e-16 for one sphere, 2e-12 for 1536).
@@ -189,7 +193,7 @@ TEST(CouplingCheck, FluidisedBedMinimumFluidisationVelocityMatchesWenYu) {
   const auto m = minimum_fluidisation(FixedBeds("fluidised_bed"));
   EXPECT_NEAR(m.in_bed, m.wen_yu, 0.15 * m.wen_yu);
   EXPECT_NEAR(m.in_bed, m.ergun, 0.05 * m.ergun);
-  EXPECT_NEAR(m.whole_bed, m.wen_yu, 0.20 * m.wen_yu);
+  EXPECT_NEAR(m.whole_bed, m.wen_yu, 0.15 * m.wen_yu);
   const auto fluidised = fluidised_run("fluidised_bed", "12e-3");
   EXPECT_NEAR(fluidised.at("ratio")[0], 1.0, 0.10);  // the liquid carries the bed
   std::printf("at U = %.3g m/s pressure drop / weight %.3f (in the bed %.3f)\n",

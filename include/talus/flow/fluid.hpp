@@ -27,13 +27,17 @@
 // One step from u^n to u^{n+1}, A = -div(u u) + u div(u) (the advective form, added once to
 // every registered flux scheme; the correction is left out while eps = 1, where div u = 0),
 // V = (1/rho_f) div(tau), w = dt / dt_prev (variable-step Adams-Bashforth 2; Euler first):
-//   m_f u* = m_f [u^n + dt ((1 + w/2) (A + V)^n - (w/2) (A + V)^{n-1} + g)] + dt (S_f + K_f u^n),
-//            m_f = eps_f rho_f + dt K_f   (so u* = u^n + ... exactly when K = 0),
+//   rho_eff u* = rho_f [u^n + dt ((1 + w/2) (A + V)^n - (w/2) (A + V)^{n-1} + g)]
+//                + dt (s_f + D_f u^n)   (so u* = u^n + ... exactly when K = 0),
 //   div((eps_f / rho_eff) grad phi) = [div(eps u*) + (eps^{n+1} - eps^n) / dt] / dt,
-//   u^{n+1} = u* - dt / rho_eff grad phi,   rho_eff = rho_f + dt K_f / eps_f,
-// with face values the means of the two cells beside the face (FaceCoefficients in
-// pressure.hpp). Multiplying out, eps_f rho_f (u^{n+1} - u^n) / dt = eps_f rho_f (...) - eps_f
-// grad phi + S_f + K_f (u^n - u^{n+1}) holds exactly, face by face. With every other term
+//   u^{n+1} = u* - dt / rho_eff grad phi,   rho_eff = rho_f + dt D_f,
+// with rho_f and eps_f the means of the two cells beside the face, and the exchange per unit
+// fluid volume as the half cells beside the face hold it, s_f = mean(S / eps) and
+// D_f = eps_f mean(K / eps^2) (FaceCoefficients in pressure.hpp: K / eps and S / eps where eps
+// is uniform; at a porosity step, e.g. a bed's surface, the steady pressure drop is then the
+// drag of the packing's half cell, Ergun's, not a third of it). Multiplying out,
+// rho_f (u^{n+1} - u^n) / dt = rho_f (...) - grad phi + s_f + D_f (u^n - u^{n+1}) holds
+// exactly, face by face. With every other term
 // explicit the projection commutes with the time integration, so the scheme is second order in
 // time for the velocity as well as in space (Brown, Cortez & Minion 2001, J. Comput. Phys. 168,
 // 464). phi is the pressure (Pa) including the hydrostatic part, up to a constant when no side
@@ -162,7 +166,12 @@ class Fluid {
   const grid::Vec3 &gravity() const { return gravity_; }
   bool variable_density() const;
 
-  // Cell-centred velocity (mean of the two faces) into a global Vec of vector_dm() (dof 3).
+  // Cell-centred interstitial velocity into a global Vec of vector_dm() (dof 3): the mean of
+  // the two faces' volume fluxes over the cell's fluid fraction, (eps_f u_f + eps_f' u_f') /
+  // (2 eps_c), the plain mean of the two faces where eps is uniform. So a cell's velocity
+  // carries the flux continuity gives it: in a bed's surface cell the mean of the faces would
+  // read (1 + eps / eps_f) / 2 ~ 0.78 of the liquid's speed in the packing, and the grains there
+  // would feel that much of their drag (tests/mpi/flow_porous_test.cpp, PorousStep*).
   PetscErrorCode cell_velocity(Vec out) const;
   DM vector_dm() const { return vector_dm_; }
 

@@ -1,10 +1,11 @@
 // The pressure Poisson equation of the variable-density, volume-averaged projection,
 //   div( (eps_f / rho_eff) grad phi ) = [ div(eps u*) + (eps^{n+1} - eps^n) / dt ] / dt,
-//   rho_eff = rho_f + dt K_f / eps_f,
+//   rho_eff = rho_f + dt D_f   (D_f = K / eps where eps and K are uniform; FaceCoefficients),
 // discretised on the cell-centred grid with the usual 7-point MAC stencil. eps is the fluid
 // volume fraction, K the implicit momentum-exchange (drag) coefficient (see fluid.hpp); with
 // eps = 1 and K = 0 it is the plain variable-density equation div((1/rho) grad phi) = div(u*)/dt.
-// Face values are means of the two cells beside the face (FaceCoefficients below, shared with
+// Face values of rho and eps are means of the two cells beside the face, K enters per unit fluid
+// volume (FaceCoefficients below, shared with
 // the projection so that the two are exactly consistent): rho_f = (rho_L + rho_R) / 2 keeps a
 // fluid at rest across a density jump exactly hydrostatic (tests/cases two_layer). Wall, slip
 // and inflow sides are Neumann (u* already carries the boundary's normal velocity), outflow and
@@ -33,7 +34,20 @@
 namespace talus::flow {
 
 // Face values of the projection's coefficients from ghosted cell arrays: the face p of
-// component c lies between cells p - e_c and p.
+// component c lies between cells p - e_c and p. The face's control volume is half of each cell.
+// rho and eps (the continuity flux eps_f u_f) take the mean of the two cells. The exchange
+// enters the momentum equation the projection solves per unit FLUID volume (fluid.hpp),
+//   rho du/dt = ... - grad p + F / eps,   F = S + K (u_c^n - u_c^{n+1}) per cell volume,
+// whose integral along c over the face's control volume sums the two half cells: F / eps is
+// averaged, not F and eps separately. In each half cell the interstitial velocity is the face's
+// volume flux over that cell's fluid fraction, u_c = eps_f u_f / eps_c (continuity), so
+//   source per fluid volume    s_f = (S_L / eps_L + S_R / eps_R) / 2,
+//   drag per fluid volume      D_f = eps_f (K_L / eps_L^2 + K_R / eps_R^2) / 2   (times u_f).
+// Where eps and K are uniform these are S / eps and K / eps, the plain means. At a step between
+// a packed cell (eps_b, K_b) and clear liquid, the steady face drag D_f u_f = K_b U / (2 eps_b^2)
+// is exactly that of the half cell of packing (Ergun's gradient over h / 2) for the superficial
+// velocity U = eps_f u_f; the mean of K over the mean of eps gave (eps_b / eps_f)^2 ~ 0.3 of it
+// (tests/mpi/flow_porous_test.cpp, PorousStep*).
 struct FaceCoefficients {
   View rho, eps;
   View drag;             // K (kg m^-3 s^-1); drag.a == nullptr: no implicit exchange
@@ -41,10 +55,21 @@ struct FaceCoefficients {
   PetscReal mean(const View &v, const Index &p, int c) const {
     return 0.5 * (v(p) + v(shifted(p, c, -1)));
   }
-  // rho_eff = rho_f + dt K_f / eps_f: the fluid mass per fluid volume plus the implicit drag.
+  // s_f: the face value of cell values a_L, a_R per cell volume, per unit fluid volume.
+  PetscReal per_fluid_volume(PetscReal a_left, PetscReal a_right, const Index &p, int c) const {
+    return 0.5 * (a_left / eps(shifted(p, c, -1)) + a_right / eps(p));
+  }
+  // D_f (kg m^-3 s^-1): the implicit drag per unit fluid volume on the face velocity.
+  PetscReal drag_rate(const Index &p, int c) const {
+    if (!drag.a) return 0.0;
+    const Index m = shifted(p, c, -1);
+    const PetscReal e_left = eps(m), e_right = eps(p);
+    return mean(eps, p, c) * 0.5 *
+           (drag(m) / (e_left * e_left) + drag(p) / (e_right * e_right));
+  }
+  // rho_eff = rho_f + dt D_f: the fluid mass per fluid volume plus the implicit drag.
   PetscReal effective_density(const Index &p, int c) const {
-    const PetscReal rho_f = mean(rho, p, c);
-    return drag.a ? rho_f + dt * mean(drag, p, c) / mean(eps, p, c) : rho_f;
+    return mean(rho, p, c) + dt * drag_rate(p, c);
   }
   // eps_f / rho_eff: the Poisson coefficient; dt times it is the projection's.
   PetscReal mobility(const Index &p, int c) const {

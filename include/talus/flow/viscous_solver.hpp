@@ -1,8 +1,9 @@
 // The implicit viscous step (-flow_viscous implicit): Crank-Nicolson for the part
 // L u_c = div(mu_eff grad u_c) of the stress divergence, one linear system per velocity
 // component, with the implicit momentum-exchange coefficient K in the same operator. On the
-// predictor faces of component c, with theta = 1/2 and rho_eff = rho_f + dt K_f / eps_f:
-//   rho_eff u* - dt theta L u* = rho_f [u^n + dt (AB2 of A + V_T, + g)] + dt (S_f + K_f u^n) / eps_f
+// predictor faces of component c, with theta = 1/2 and rho_eff = rho_f + dt D_f (s_f, D_f the
+// exchange's source and coefficient per unit fluid volume at the face, pressure.hpp):
+//   rho_eff u* - dt theta L u* = rho_f [u^n + dt (AB2 of A + V_T, + g)] + dt (s_f + D_f u^n)
 //                               + dt (1 - theta) L u^n,
 // A the advection, V_T the explicit transpose part (viscous.hpp), so that the Crank-Nicolson
 // half keeps the second order of the Adams-Bashforth terms (Taylor-Green order test) and a step
