@@ -291,9 +291,11 @@ talus_add_failure_test(NAME coupled_balance_axis_unknown NP 2
 talus_add_failure_test(NAME coupled_balance_interval_negative NP 2
                        ARGS ${_coupled_bed} -dem_balance_interval -5
                        MESSAGE "Option -dem_balance_interval = -5 is out of range: it must be in \\[0, ")
-# A fixed -dt that the flow outgrows mid-run (the bed's inflow raises the CFL at step 7) stops all
-# 3 ranks with one sentence, not PETSc's traceback, and none is left waiting (the timeout).
+# A fixed -dt that the flow outgrows mid-run (the bed's inflow raises the CFL at step 7: limit
+# 0.00941 s, 0.00972 s before the exchange at a porosity step of include/talus/flow/pressure.hpp)
+# stops all 3 ranks with one sentence, not PETSc's traceback, and none is left waiting (the
+# timeout).
 talus_add_failure_test(NAME fixed_dt_outgrown NP 3
                        ARGS -options_file ${TALUS_DIR}/cases/verification/fluidised-bed/fluidised_bed.opts
                             -dt 1e-2 -t_final 0.3
-                       MESSAGE "talus: error: At step 7 \\(t = 0.07 s\\) the fixed time step -dt 0.01 exceeds the advective CFL stability limit 0.00972")
+                       MESSAGE "talus: error: At step 7 \\(t = 0.07 s\\) the fixed time step -dt 0.01 exceeds the advective CFL stability limit 0.00941")
