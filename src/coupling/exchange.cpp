@@ -329,22 +329,19 @@ PetscErrorCode MomentumExchange::exchange_fields(const SphereView &spheres, Pets
 
 PetscErrorCode MomentumExchange::subtract_lumped_drag(Vec coefficient, Vec velocity_local,
                                                       Vec source) const {
-  PetscInt xs, ys, zs, xm, ym, zm;
   const PetscScalar ***k;
   const PetscScalar ****u;
   PetscScalar ****s;
   PetscFunctionBeginUser;
   // S_c -= K_c u^n_c: with the fluid's S + K (u^n - u^{n+1}) the drag becomes
   // sum_p w_pc beta_p (v_mean,p + (W u^n)_p - u_f,p) / V - K_c u^{n+1}_c (exchange.hpp).
-  PetscCall(DMDAGetCorners(layout_.dm, &xs, &ys, &zs, &xm, &ym, &zm));
   PetscCall(DMDAVecGetArrayRead(layout_.dm, coefficient, &k));
   PetscCall(DMDAVecGetArrayDOFRead(vector_dm_, velocity_local, &u));
   PetscCall(DMDAVecGetArrayDOF(vector_dm_, source, &s));
-  for (PetscInt kz = zs; kz < zs + zm; ++kz)
-    for (PetscInt j = ys; j < ys + ym; ++j)
-      for (PetscInt i = xs; i < xs + xm; ++i)
-        for (int c = 0; c < 3; ++c)
-          s[kz][j][i][c] -= PetscRealPart(k[kz][j][i]) * PetscRealPart(u[kz][j][i][c]);
+  PetscCall(layout_.for_each_owned([&](PetscInt i, PetscInt j, PetscInt kz) {
+    for (int c = 0; c < 3; ++c)
+      s[kz][j][i][c] -= PetscRealPart(k[kz][j][i]) * PetscRealPart(u[kz][j][i][c]);
+  }));
   PetscCall(DMDAVecRestoreArrayDOF(vector_dm_, source, &s));
   PetscCall(DMDAVecRestoreArrayDOFRead(vector_dm_, velocity_local, &u));
   PetscCall(DMDAVecRestoreArrayRead(layout_.dm, coefficient, &k));

@@ -73,11 +73,7 @@ PetscErrorCode cell_pressure_gradient(const CellLayout &layout, Vec pressure_loc
   PetscCall(VecGetDM(gradient, &vdm));
   PetscCall(DMDAVecGetArrayRead(layout.dm, pressure_local, &p));
   PetscCall(DMDAVecGetArrayDOF(vdm, gradient, &g));
-  const auto &s = layout.owned_start;
-  const auto &z = layout.owned_size;
-  for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
-    for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
-      for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
+  PetscCall(layout.for_each_owned([&](PetscInt i, PetscInt j, PetscInt k) {
         const PetscInt idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) {
           if (layout.flat(d)) {
@@ -99,7 +95,7 @@ PetscErrorCode cell_pressure_gradient(const CellLayout &layout, Vec pressure_loc
             value = (at(1) - at(-1)) / (2 * layout.spacing[d]);
           g[k][j][i][d] = value;
         }
-      }
+      }));
   PetscCall(DMDAVecRestoreArrayRead(layout.dm, pressure_local, &p));
   PetscCall(DMDAVecRestoreArrayDOF(vdm, gradient, &g));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -17,34 +17,32 @@ PetscErrorCode assemble_neighbour_operator(const CellLayout &layout,
                                            const std::array<PetscReal, 3> &w, Mat matrix) {
   PetscFunctionBeginUser;
   PetscCall(MatZeroEntries(matrix));
-  const auto &s = layout.owned_start;
-  const auto &z = layout.owned_size;
-  for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
-    for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
-      for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
-        const PetscInt idx[3] = {i, j, k};
-        MatStencil row{};
-        row.i = i, row.j = j, row.k = k;
-        MatStencil cols[7];
-        PetscScalar vals[7];
-        PetscInt nc = 0;
-        PetscReal diag = 1.0;
-        for (int d = 0; d < 3; ++d) {
-          if (w[d] == 0.0) continue;
-          for (int side : {-1, 1}) {
-            const PetscInt q = idx[d] + side;
-            if (!layout.periodic[d] && (q < 0 || q >= layout.cells[d])) continue;  // wall
-            MatStencil col = row;
-            (d == 0 ? col.i : d == 1 ? col.j : col.k) = q;
-            cols[nc] = col;
-            vals[nc++] = -w[d];
-            diag += w[d];
-          }
-        }
-        cols[nc] = row;
-        vals[nc++] = diag;
-        PetscCall(MatSetValuesStencil(matrix, 1, &row, nc, cols, vals, ADD_VALUES));
+  PetscCall(layout.for_each_owned([&](PetscInt i, PetscInt j, PetscInt k) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    const PetscInt idx[3] = {i, j, k};
+    MatStencil row{};
+    row.i = i, row.j = j, row.k = k;
+    MatStencil cols[7];
+    PetscScalar vals[7];
+    PetscInt nc = 0;
+    PetscReal diag = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      if (w[d] == 0.0) continue;
+      for (int side : {-1, 1}) {
+        const PetscInt q = idx[d] + side;
+        if (!layout.periodic[d] && (q < 0 || q >= layout.cells[d])) continue;  // wall
+        MatStencil col = row;
+        (d == 0 ? col.i : d == 1 ? col.j : col.k) = q;
+        cols[nc] = col;
+        vals[nc++] = -w[d];
+        diag += w[d];
       }
+    }
+    cols[nc] = row;
+    vals[nc++] = diag;
+    PetscCall(MatSetValuesStencil(matrix, 1, &row, nc, cols, vals, ADD_VALUES));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
   PetscCall(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
   PetscFunctionReturn(PETSC_SUCCESS);
