@@ -209,16 +209,16 @@ talus_add_failure_test(NAME dem_balance_threshold_below_one
 #    (RestartCheck.BitIdentical: every CSV and the final checkpoint's fluid and particle
 #    datasets; it does);
 #  - balanced: sphere cost 20, the split follows the spheres at steps 10 and 20 (measured work
-#    max/mean at step 10 on 2 ranks 1.912 on the even split -> 1.053; on 3 ranks 1.58 -> 1.11),
-#    the body count equal at every step, and the fluid and particle kinetic energies and the
-#    fluid force within 1e-8 relative + 3 times the scatter of the un-balanced runs on 2 and 3
-#    ranks (RestartCheck.OtherRanks with TALUS_SCATTER). Not 1e-8 alone: this bed amplifies the
-#    rounding of any other partition. The un-balanced runs on 2 and 3 ranks already differ by
-#    1.2e-2 in the fluid kinetic energy one step after the drop (particle energy and fluid force
-#    still 1e-9), and by up to 1.4e-2 / 5.1e-3 / 8.7e-3 (fluid KE / particle KE / fluid force z)
-#    over the run; the re-balanced run differs from its un-balanced one by at most 2.0e-2 /
-#    4.2e-3 / 1.0e-2 on 2 ranks and 2.9e-2 / 5.2e-3 / 6.1e-3 on 3 (measured), and by nothing
-#    before the first re-balance.
+#    max/mean on 2 ranks 1.912 on the even split -> 1.073 at step 10, 1.173 -> 1.053 at step
+#    20; on 3 ranks 1.908 -> 1.095, 1.421 -> 1.109), the body count equal at every step, and
+#    the fluid and particle kinetic energies and the fluid force within 1e-8 relative + 3 times
+#    the scatter of the un-balanced runs on 2 and 3 ranks (RestartCheck.OtherRanks with
+#    TALUS_SCATTER; the scatter term keeps the bound honest should a later change make the
+#    partitions round differently). Measured (2026-12-14): the un-balanced runs on 2 and 3 ranks
+#    differ by at most 5.9e-10 / 1.0e-10 / 1.3e-10 (fluid KE / particle KE / fluid force z); the
+#    re-balanced run differs from its un-balanced one by at most 4.8e-10 / 5.5e-11 / 2.3e-10 on
+#    2 ranks and 2.9e-11 / 4.0e-12 / 1.2e-11 on 3, and by nothing before the first re-balance.
+#    (Before the coupling's per-body state moved with the bodies, 2026-12-13, these were 1e-2.)
 set(_coupled_bed -options_file ${TALUS_DIR}/cases/verification/fluidised-bed/fluidised_bed.opts
     -dem_insert_count 200 -dem_insert_start 0.01 -dem_insert_box 0,0,0.026,0.008,0.008,0.047
     -t_final 0.04 -fluidised_bed_average_from 0.03 -fluidised_bed_bed_layers 14,18
