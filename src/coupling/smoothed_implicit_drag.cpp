@@ -9,10 +9,29 @@
 
 namespace talus::coupling {
 
+namespace {
+
+// KSPConvergedDefault, and a stop at the iteration limit from inside the Krylov cycle: GMRES
+// and FGMRES, stopped only by their own limit, compute the true residual once more, which here
+// is a take (a wasted one: the solution is taken anyway).
+PetscErrorCode converged_or_out_of_takes(KSP ksp, PetscInt n, PetscReal rnorm,
+                                         KSPConvergedReason *reason, void *context) {
+  PetscInt max_it;
+  PetscFunctionBeginUser;
+  PetscCall(KSPConvergedDefault(ksp, n, rnorm, reason, context));
+  PetscCall(KSPGetTolerances(ksp, nullptr, nullptr, nullptr, &max_it));
+  if (*reason == KSP_CONVERGED_ITERATING && n >= max_it) *reason = KSP_DIVERGED_ITS;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+}  // namespace
+
 SmoothedImplicitDrag::~SmoothedImplicitDrag() { (void)destroy(); }
 
 PetscErrorCode SmoothedImplicitDrag::destroy() {
   PetscFunctionBeginUser;
+  PetscCall(KSPDestroy(&krylov_));
+  PetscCall(MatDestroy(&takes_operator_));
   PetscCall(MatDestroy(&response_));
   for (int c = 0; c < 3; ++c) {
     PetscCall(KSPDestroy(&ksp_[c]));
@@ -22,12 +41,8 @@ PetscErrorCode SmoothedImplicitDrag::destroy() {
     PetscCall(MatDestroy(&difference_[c]));
   }
   for (Vec *v : {&k_, &q_, &smoothed_, &r_, &y_, &velocity_n_, &source_, &s_, &take_source_,
-                 &residual3_, &base_s_, &base_r_})
+                 &velocity_, &residual3_, &base_s_, &base_r_, &rhs_, &correction_})
     PetscCall(VecDestroy(v));
-  for (auto *list : {&basis_, &directions_}) {
-    for (Vec &v : *list) PetscCall(VecDestroy(&v));
-    list->clear();
-  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -36,10 +51,13 @@ PetscErrorCode SmoothedImplicitDrag::set_from_options(MPI_Comm comm) {
   PetscOptionsBegin(comm, "", "Smoothed drag taken implicitly (-coupling_fluid_drag reaction_iterated)", "");
   PetscCall(opt::real(PetscOptionsObject, "-coupling_iterated_rtol",
                       "Fluid steps are retaken until ||s - (G - I) K (u^n - u^{n+1})|| <= rtol "
-                      "(||S|| + ||G K (u^n - u^{n+1})||)",
+                      "(||S|| + ||G K (u^n - u^{n+1})||); sets the KSP coupling_iterated_'s "
+                      "tolerances",
                       1e-4, &rtol_, opt::Positive));
   PetscCall(opt::integer(PetscOptionsObject, "-coupling_iterated_max_takes",
-                         "Most takes of one fluid step before the run stops", 30, &max_takes_, 1));
+                         "Most takes of one fluid step before the run stops (one per iteration "
+                         "of the KSP coupling_iterated_, plus one per restart and the last)",
+                         30, &max_takes_, 1));
   PetscOptionsEnd();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -57,16 +75,46 @@ PetscErrorCode SmoothedImplicitDrag::setup(const CellLayout &layout, DM vector_d
   if (!event_) PetscCall(log::event("CplIterated", &event_));
   PetscCall(MatDuplicate(smoother.inverse_operator(), MAT_COPY_VALUES, &response_));
   for (Vec *v : {&k_, &q_, &smoothed_, &r_, &y_}) PetscCall(DMCreateGlobalVector(layout.dm, v));
-  for (Vec *v : {&velocity_n_, &source_, &s_, &take_source_, &residual3_, &base_s_, &base_r_})
+  for (Vec *v : {&velocity_n_, &source_, &s_, &take_source_, &velocity_, &residual3_, &base_s_,
+                 &base_r_, &rhs_, &correction_})
     PetscCall(DMCreateGlobalVector(vector_dm, v));
   for (int c = 0; c < 3; ++c) {
     PetscCall(smoother.axis_average(layout, c, &average_[c]));
     PetscCall(KSPCreate(comm, &ksp_[c]));
-    PetscCall(KSPSetOptionsPrefix(ksp_[c], "coupling_iterated_"));
+    PetscCall(KSPSetOptionsPrefix(ksp_[c], "coupling_iterated_model_"));
     PetscCall(KSPSetType(ksp_[c], KSPGMRES));
     PetscCall(KSPSetTolerances(ksp_[c], 1e-8, 1e-50, PETSC_DEFAULT, PETSC_DEFAULT));
     PetscCall(KSPSetFromOptions(ksp_[c]));
   }
+  // J as a shell with the vectors' layout (block size 3: the model splits the components).
+  PetscInt n, N;
+  PetscCall(VecGetLocalSize(s_, &n));
+  PetscCall(VecGetSize(s_, &N));
+  PetscCall(MatCreate(comm, &takes_operator_));
+  PetscCall(MatSetSizes(takes_operator_, n, n, N, N));
+  PetscCall(MatSetBlockSize(takes_operator_, 3));
+  PetscCall(MatSetType(takes_operator_, MATSHELL));
+  PetscCall(MatShellSetContext(takes_operator_, this));
+  PetscCall(MatShellSetOperation(takes_operator_, MATOP_MULT,
+                                 reinterpret_cast<void (*)(void)>(apply_takes)));
+  PetscCall(MatSetUp(takes_operator_));
+  PetscCall(KSPCreate(comm, &krylov_));
+  PetscCall(KSPSetOptionsPrefix(krylov_, "coupling_iterated_"));
+  PetscCall(KSPSetType(krylov_, KSPFGMRES));
+  PetscCall(KSPSetPCSide(krylov_, PC_RIGHT));
+  PetscCall(KSPSetOperators(krylov_, takes_operator_, takes_operator_));
+  PC model;
+  PetscCall(KSPGetPC(krylov_, &model));
+  PetscCall(PCSetType(model, PCSHELL));
+  PetscCall(PCShellSetContext(model, this));
+  PetscCall(PCShellSetApply(model, apply_model));
+  PetscCall(PCShellSetName(model, "the fluid's response to a source: inertia, implicit "
+                                  "viscosity and local drag (smoothed_implicit_drag.hpp)"));
+  void *default_test;
+  PetscCall(KSPConvergedDefaultCreate(&default_test));
+  PetscCall(KSPSetConvergenceTest(krylov_, converged_or_out_of_takes, default_test,
+                                  KSPConvergedDefaultDestroy));
+  PetscCall(KSPSetFromOptions(krylov_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -105,20 +153,18 @@ PetscErrorCode SmoothedImplicitDrag::begin_step(Vec coefficient, Vec fluid_fract
   PetscCall(VecCopy(velocity, velocity_n_));
   PetscCall(VecCopy(source, source_));
   PetscCall(VecNorm(source_, NORM_2, &source_norm_));
-  PetscCall(VecZeroEntries(s_));
-  PetscCall(VecCopy(source_, take_source_));
   takes_ = 0;
-  krylov_ = -1;
   residual_ = 0.0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SmoothedImplicitDrag::evaluate(Vec velocity, PetscReal *norm, PetscReal *scale) {
+PetscErrorCode SmoothedImplicitDrag::evaluate() {
   PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(event_, 0, 0, 0, 0));
   // r = s - (G - I) q,  q = K (u^n - U), per component, into residual3_.
   PetscReal r2 = 0.0, g2 = 0.0;
   for (PetscInt c = 0; c < 3; ++c) {
-    PetscCall(VecStrideGather(velocity, c, q_, INSERT_VALUES));
+    PetscCall(VecStrideGather(velocity_, c, q_, INSERT_VALUES));
     PetscCall(VecStrideGather(velocity_n_, c, r_, INSERT_VALUES));
     PetscCall(VecAYPX(q_, -1.0, r_));
     PetscCall(VecPointwiseMult(q_, q_, k_));
@@ -133,13 +179,25 @@ PetscErrorCode SmoothedImplicitDrag::evaluate(Vec velocity, PetscReal *norm, Pet
     r2 += rn * rn;
     g2 += gn * gn;
   }
-  *norm = std::sqrt(r2);
-  *scale = source_norm_ + std::sqrt(g2);
+  norm_ = std::sqrt(r2);
+  scale_ = source_norm_ + std::sqrt(g2);
+  PetscCall(PetscLogEventEnd(event_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SmoothedImplicitDrag::take_with(Vec correction) {
+  PetscFunctionBeginUser;
+  PetscCall(VecWAXPY(s_, 1.0, base_s_, correction));
+  PetscCall(VecWAXPY(take_source_, 1.0, source_, s_));
+  PetscCall((*take_)(take_source_, velocity_));
+  ++takes_;
+  PetscCall(evaluate());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode SmoothedImplicitDrag::model_inverse(Vec x, Vec y) {
   PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(event_, 0, 0, 0, 0));
   // J_m^-1 x = R_m^-1 P_c^-1 G^-1 x per component.
   for (PetscInt c = 0; c < 3; ++c) {
     PetscCall(VecStrideGather(x, c, r_, INSERT_VALUES));
@@ -149,106 +207,61 @@ PetscErrorCode SmoothedImplicitDrag::model_inverse(Vec x, Vec y) {
     PetscCall(KSPGetConvergedReason(ksp_[c], &reason));
     PetscCheck(reason > 0, PetscObjectComm((PetscObject)ksp_[c]), PETSC_ERR_NOT_CONVERGED,
                "The model solve of -coupling_fluid_drag reaction_iterated did not converge "
-               "(reason %d); check -coupling_iterated_ksp_*",
+               "(reason %d); check -coupling_iterated_model_ksp_*",
                (int)reason);
     PetscCall(MatMult(response_, y_, smoothed_));
     PetscCall(VecStrideScatter(smoothed_, c, y, INSERT_VALUES));
   }
+  PetscCall(PetscLogEventEnd(event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SmoothedImplicitDrag::next_take(Vec direction) {
+PetscErrorCode SmoothedImplicitDrag::apply_takes(Mat op, Vec z, Vec y) {
+  SmoothedImplicitDrag *self;
   PetscFunctionBeginUser;
-  PetscCall(VecWAXPY(s_, 1.0, base_s_, direction));
-  PetscCall(VecWAXPY(take_source_, 1.0, source_, s_));
+  PetscCall(MatShellGetContext(op, &self));
+  PetscCall(self->take_with(z));
+  PetscCall(VecWAXPY(y, -1.0, self->base_r_, self->residual3_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SmoothedImplicitDrag::correct(Vec velocity, bool *done) {
+PetscErrorCode SmoothedImplicitDrag::apply_model(PC model, Vec x, Vec y) {
+  SmoothedImplicitDrag *self;
   PetscFunctionBeginUser;
-  PetscCall(PetscLogEventBegin(event_, 0, 0, 0, 0));
-  ++takes_;
-  PetscReal norm, scale;
-  PetscCall(evaluate(velocity, &norm, &scale));
-  residual_ = scale > 0 ? norm / scale : 0.0;
-  *done = false;
-  const auto h = [this](PetscInt i, PetscInt j) -> PetscReal & { return hessenberg_[j * (max_takes_ + 1) + i]; };
-  if (krylov_ >= 0) {
-    // GMRES on J (J_m^-1): this take was s0 + z_k, so J z_k = r - r0.
-    const PetscInt k = krylov_;
-    Vec w = basis_[k + 1];
-    PetscCall(VecWAXPY(w, -1.0, base_r_, residual3_));
-    for (PetscInt i = 0; i <= k; ++i) {  // modified Gram-Schmidt
-      PetscScalar dot;
-      PetscCall(VecDot(w, basis_[i], &dot));
-      h(i, k) = PetscRealPart(dot);
-      PetscCall(VecAXPY(w, -h(i, k), basis_[i]));
-    }
-    PetscReal next;
-    PetscCall(VecNorm(w, NORM_2, &next));
-    h(k + 1, k) = next;
-    for (PetscInt i = 0; i < k; ++i) {  // the earlier rotations
-      const PetscReal a = h(i, k), b = h(i + 1, k);
-      h(i, k) = cosine_[i] * a + sine_[i] * b;
-      h(i + 1, k) = -sine_[i] * a + cosine_[i] * b;
-    }
-    const PetscReal radius = std::hypot(h(k, k), h(k + 1, k));
-    cosine_[k] = h(k, k) / radius;
-    sine_[k] = h(k + 1, k) / radius;
-    h(k, k) = radius;
-    h(k + 1, k) = 0.0;
-    rotated_[k + 1] = -sine_[k] * rotated_[k];
-    rotated_[k] *= cosine_[k];
-    const bool last = takes_ + 1 >= max_takes_ || next <= 0;
-    if (std::abs(rotated_[k + 1]) > 0.5 * rtol_ * base_scale_ && !last) {
-      PetscCall(VecScale(w, 1.0 / next));
-      PetscCall(model_inverse(w, directions_[k + 1]));
-      krylov_ = k + 1;
-      PetscCall(next_take(directions_[k + 1]));
-    } else {  // the least-squares step, and a take with it
-      std::vector<PetscReal> y(rotated_.begin(), rotated_.begin() + k + 1);
-      for (PetscInt i = k; i >= 0; --i) {
-        for (PetscInt j = i + 1; j <= k; ++j) y[i] -= h(i, j) * y[j];
-        y[i] /= h(i, i);
-      }
-      PetscCall(VecZeroEntries(residual3_));
-      for (PetscInt i = 0; i <= k; ++i) PetscCall(VecAXPY(residual3_, y[i], directions_[i]));
-      krylov_ = -1;
-      PetscCall(next_take(residual3_));
-    }
-    PetscCall(PetscLogEventEnd(event_, 0, 0, 0, 0));
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
-  *done = residual_ <= rtol_;
-  if (!*done) {
-    PetscCheck(takes_ < max_takes_, PetscObjectComm((PetscObject)ksp_[0]), PETSC_ERR_NOT_CONVERGED,
+  PetscCall(PCShellGetContext(model, &self));
+  PetscCall(self->model_inverse(x, y));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SmoothedImplicitDrag::solve(const Take &take) {
+  PetscFunctionBeginUser;
+  PetscCheck(smoother_, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "SmoothedImplicitDrag::setup must come before solve");
+  take_ = &take;
+  PetscCall(VecZeroEntries(base_s_));
+  PetscCall(VecZeroEntries(correction_));
+  PetscCall(take_with(correction_));  // s = 0: the reaction_local step
+  for (;;) {
+    residual_ = scale_ > 0 ? norm_ / scale_ : 0.0;
+    if (residual_ <= rtol_) break;
+    // Needs one take per Krylov iteration and one for its solution.
+    PetscCheck(takes_ + 2 <= max_takes_, PetscObjectComm((PetscObject)krylov_),
+               PETSC_ERR_NOT_CONVERGED,
                "-coupling_fluid_drag reaction_iterated: the fluid step did not converge in "
                "-coupling_iterated_max_takes %" PetscInt_FMT " takes (relative residual %g "
                "against -coupling_iterated_rtol %g); raise either, or take a smaller step "
                "(-dt_max)",
                max_takes_, (double)residual_, (double)rtol_);
-    // (Re)start GMRES from this take: s0, r0, v_0 = -r0 / |r0|, z_0 = J_m^-1 v_0.
-    if (basis_.empty()) {
-      basis_.assign(max_takes_ + 1, nullptr);
-      directions_.assign(max_takes_ + 1, nullptr);
-      for (auto *list : {&basis_, &directions_})
-        for (Vec &x : *list) PetscCall(VecDuplicate(s_, &x));
-      hessenberg_.assign((max_takes_ + 1) * (max_takes_ + 1), 0.0);
-      cosine_.assign(max_takes_ + 1, 0.0);
-      sine_.assign(max_takes_ + 1, 0.0);
-      rotated_.assign(max_takes_ + 2, 0.0);
-    }
+    // The Krylov solve from this take: J delta = -r(s0), s0 the take's s.
     PetscCall(VecCopy(s_, base_s_));
     PetscCall(VecCopy(residual3_, base_r_));
-    base_scale_ = scale;
-    PetscCall(VecAXPBY(basis_[0], -1.0 / norm, 0.0, residual3_));
-    std::fill(rotated_.begin(), rotated_.end(), 0.0);
-    rotated_[0] = norm;
-    PetscCall(model_inverse(basis_[0], directions_[0]));
-    krylov_ = 0;
-    PetscCall(next_take(directions_[0]));
+    PetscCall(VecAXPBY(rhs_, -1.0, 0.0, residual3_));
+    PetscCall(KSPSetTolerances(krylov_, 0.0, 0.5 * rtol_ * scale_, PETSC_DEFAULT,
+                               max_takes_ - takes_ - 1));
+    PetscCall(KSPSolve(krylov_, rhs_, correction_));
+    PetscCall(take_with(correction_));
   }
-  PetscCall(PetscLogEventEnd(event_, 0, 0, 0, 0));
+  take_ = nullptr;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -406,20 +406,24 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
 PetscErrorCode CoupledBox::iterated_fluid_step(PetscReal t, PetscReal dt) {
   auto &iterated = coupling_.iterated_drag();
   PetscFunctionBeginUser;
-  // cell_velocity_ holds u^n (step 2); it then takes each take's answer.
+  // cell_velocity_ holds u^n (step 2). Every take but the first starts from the kept state.
   const PetscReal implicit_viscosity =
       fluid_.implicit_viscosity() ? flow::ViscousSolver::theta * mu_f_ : 0.0;
   PetscCall(iterated.begin_step(coefficient_, fluid_fraction_, rho_f_, dt, implicit_viscosity,
                                 cell_velocity_, source_));
   PetscCall(fluid_.keep_state());
-  for (bool done = false;;) {
-    PetscCall(fluid_.set_momentum_exchange(iterated.take_source(), coefficient_));
+  bool first = true;
+  const coupling::SmoothedImplicitDrag::Take take = [&](Vec source,
+                                                       Vec velocity) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    if (!first) PetscCall(fluid_.restore_state());
+    first = false;
+    PetscCall(fluid_.set_momentum_exchange(source, coefficient_));
     PetscCall(FluidBox::step(t, dt));
-    PetscCall(fluid_.cell_velocity(cell_velocity_));
-    PetscCall(iterated.correct(cell_velocity_, &done));
-    if (done) break;
-    PetscCall(fluid_.restore_state());
-  }
+    PetscCall(fluid_.cell_velocity(velocity));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  PetscCall(iterated.solve(take));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -102,7 +102,7 @@
 //     -coupling_fluid_drag reaction_iterated keeps the paper's model and makes its implicit
 //     part exact: the fluid gets S + G [K (u^n - u^{n+1})] (K unsmoothed inside G: backward
 //     Euler of the smoothed reaction G [K (v - u)]), by retaking the fluid step with a lagged
-//     correction solved by GMRES over the takes (smoothed_implicit_drag.hpp; 11-17 takes per
+//     correction solved by FGMRES over the takes (smoothed_implicit_drag.hpp; 11-17 takes per
 //     step on the Couette bed at 7e-3 to 1.4e-2 s). On the tiny sheared bed against reaction at
 //     8.75e-4 s: at 7e-3 s drag +0.9 %, grain kinetic energy +3.0 %, every surface bin within
 //     1 %; at 1.4e-2 s (1.03e-2 s granted by the lid's CFL) drag -3.5 %, grain kinetic energy
@@ -191,9 +191,9 @@ class MomentumExchange {
   DragIntegration &integration() { return integration_; }
   Interpolation &interpolation() { return interpolation_; }
   const drag::DragLaw &drag_law() const { return *drag_; }
-  // With -coupling_fluid_drag reaction_iterated: the fluid step is retaken with
-  // iterated_drag().take_source() until iterated_drag().correct says done (the scene's loop,
-  // smoothed_implicit_drag.hpp); exchange_fields then returns S and K as reaction_local.
+  // With -coupling_fluid_drag reaction_iterated: the fluid step is retaken by
+  // iterated_drag().solve with the scene's take (smoothed_implicit_drag.hpp); exchange_fields
+  // then returns S and K as reaction_local.
   bool fluid_step_iterated() const { return fluid_drag_ == FluidDrag::reaction_iterated; }
   SmoothedImplicitDrag &iterated_drag() { return iterated_; }
   DM vector_dm() const { return vector_dm_; }  // dof 3, same layout as the cell DMDA
