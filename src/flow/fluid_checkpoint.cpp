@@ -46,8 +46,8 @@ std::string Fluid::checkpoint_signature() const {
   return text;
 }
 
-std::vector<std::pair<std::string, Vec>> Fluid::checkpoint_fields() const {
-  return {{"u", u_[0]},
+Fluid::CheckpointFields Fluid::checkpoint_fields() const {
+  return {{{"u", u_[0]},
           {"v", u_[1]},
           {"w", u_[2]},
           {"rhs_old_u", rhs_old_[0]},
@@ -61,7 +61,7 @@ std::vector<std::pair<std::string, Vec>> Fluid::checkpoint_fields() const {
           {"eddy_viscosity", nu_t_},
           {"effective_viscosity", mu_eff_},
           {"momentum_source", source_},
-          {"drag_coefficient", drag_}};
+          {"drag_coefficient", drag_}}};
 }
 
 PetscErrorCode Fluid::save_checkpoint(PetscViewer hdf5) const {
@@ -101,11 +101,11 @@ PetscErrorCode Fluid::load_checkpoint(PetscViewer hdf5) {
              signature.c_str(), checkpoint_signature().c_str());
   PetscCall(PetscViewerHDF5PushGroup(hdf5, group));
   for (const auto &[name, vec] : checkpoint_fields()) {
-    PetscCall(PetscViewerHDF5HasDataset(hdf5, name.c_str(), &has));
+    PetscCall(PetscViewerHDF5HasDataset(hdf5, name, &has));
     PetscCheck(has, comm, PETSC_ERR_FILE_UNEXPECTED,
                "The checkpoint's fluid field /flow/%s is missing: the file is corrupt or from "
                "another Talus; use an earlier checkpoint.",
-               name.c_str());
+               name);
     PetscCall(under_name(vec, name, [&](Vec v) { return VecLoad(v, hdf5); }));
   }
   PetscCall(PetscViewerHDF5PopGroup(hdf5));

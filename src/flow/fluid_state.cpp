@@ -2,7 +2,9 @@
 // fields (include/talus/flow/fluid.hpp, keep_state). What is kept is what a checkpoint holds
 // (checkpoint_fields and the counters a step reads: the step count, the last step, whether the
 // fraction and the exchange are on), so the step retaken from it is the same step; the
-// diagnostics are recomputed by every step. Covered by tests/mpi/flow_state_test.cpp.
+// diagnostics are recomputed by every step. The copies are made once per layout; a step
+// keeps and restores without allocating or communicating. Covered by
+// tests/mpi/flow_state_test.cpp.
 #include "talus/flow/fluid.hpp"
 
 namespace talus::flow {
@@ -13,21 +15,23 @@ Fluid::KeptState::~KeptState() {
 
 PetscErrorCode Fluid::keep_state() {
   PetscFunctionBeginUser;
-  const auto fields = checkpoint_fields();
-  // Copies made for another layout (before a repartition) are made again.
-  bool same = kept_.fields.size() == fields.size();
+  const CheckpointFields fields = checkpoint_fields();
+  // Copies made for another layout (before a repartition) are made again. A layout holds every
+  // rank's range, so the ranks agree on it without a reduction.
+  bool same = kept_.fields[0] != nullptr;
   for (std::size_t k = 0; same && k < fields.size(); ++k) {
-    PetscInt n_kept, n;
-    PetscCall(VecGetLocalSize(kept_.fields[k], &n_kept));
-    PetscCall(VecGetLocalSize(fields[k].second, &n));
-    same = n_kept == n;
+    PetscLayout kept, present;
+    PetscBool congruent;
+    PetscCall(VecGetLayout(kept_.fields[k], &kept));
+    PetscCall(VecGetLayout(fields[k].second, &present));
+    PetscCall(PetscLayoutCompare(kept, present, &congruent));
+    same = congruent;
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_CXX_BOOL, MPI_LAND, grid_->comm()));
   if (!same) {
-    for (Vec &v : kept_.fields) PetscCall(VecDestroy(&v));
-    kept_.fields.assign(fields.size(), nullptr);
-    for (std::size_t k = 0; k < fields.size(); ++k)
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      PetscCall(VecDestroy(&kept_.fields[k]));
       PetscCall(VecDuplicate(fields[k].second, &kept_.fields[k]));
+    }
   }
   for (std::size_t k = 0; k < fields.size(); ++k)
     PetscCall(VecCopy(fields[k].second, kept_.fields[k]));
@@ -41,8 +45,9 @@ PetscErrorCode Fluid::keep_state() {
 
 PetscErrorCode Fluid::restore_state() {
   PetscFunctionBeginUser;
-  const auto fields = checkpoint_fields();  // the present Vecs (a step swaps rhs and rhs_old)
-  PetscCheck(kept_.fields.size() == fields.size(), grid_->comm(), PETSC_ERR_ORDER,
+  // The present Vecs: a step swaps rhs and rhs_old.
+  const CheckpointFields fields = checkpoint_fields();
+  PetscCheck(kept_.fields[0], grid_->comm(), PETSC_ERR_ORDER,
              "Fluid::restore_state needs a keep_state first");
   for (std::size_t k = 0; k < fields.size(); ++k)
     PetscCall(VecCopy(kept_.fields[k], fields[k].second));

@@ -353,8 +353,8 @@ TEST(SegregationLocalStep, ReproducesTheSmoothedReactionAtTheSmallStep) {
 // against the smoothed reaction at 8.75e-4 s (TALUS_OUTPUT; TALUS_ITERATED: the two runs,
 // tests/cases/segregation.cmake). At 7e-3 s the bounds of SegregationLocalStep: 3 % in drag, 5 %
 // in the grains' kinetic energy, 1 % in the liquid's, 5 % in every grain velocity bin of the
-// surface layer; measured drag +0.9 %, grain KE +3.0 %, liquid KE -0.0 %, worst bin 1 %. At
-// 1.03e-2 s, measured drag -3.5 %, grain KE -7.4 %, liquid KE -0.4 %, worst bin 6 % (held to
+// surface layer; measured drag +1.0 %, grain KE +3.1 %, liquid KE -0.0 %, worst bin 1.3 %. At
+// 1.03e-2 s, measured drag -3.3 %, grain KE -7.1 %, liquid KE -0.4 %, worst bin 5.5 % (held to
 // 5, 10, 1, 8 %; reaction_local there: -13.8 %, -37.8 %, +0.1 %, 40 %): what is left is the
 // first-order lag of the particles, which feel the fluid of the step's start.
 TEST(SegregationIteratedStep, ReproducesTheSmoothedReactionAtLargeSteps) {

@@ -104,9 +104,9 @@
 //     Euler of the smoothed reaction G [K (v - u)]), by retaking the fluid step with a lagged
 //     correction solved by FGMRES over the takes (smoothed_implicit_drag.hpp; 11-17 takes per
 //     step on the Couette bed at 7e-3 to 1.4e-2 s). On the tiny sheared bed against reaction at
-//     8.75e-4 s: at 7e-3 s drag +0.9 %, grain kinetic energy +3.0 %, every surface bin within
-//     1 %; at 1.4e-2 s (1.03e-2 s granted by the lid's CFL) drag -3.5 %, grain kinetic energy
-//     -7.4 %, bins within 6 % (tests/cases/segregation.cmake, segregation_iterated_step_*).
+//     8.75e-4 s: at 7e-3 s drag +1.0 %, grain kinetic energy +3.1 %, every surface bin within
+//     1.3 %; at 1.4e-2 s (1.03e-2 s granted by the lid's CFL) drag -3.3 %, grain kinetic energy
+//     -7.1 %, bins within 5.5 % (tests/cases/segregation.cmake, segregation_iterated_step_*).
 // A drag law used out of range (particles larger than the averaging length, solid fraction
 // above random close packing) is warned about once, naming the smoothing length or cell size
 // that would be in range (regime.hpp); an explicit drag step above 2 tau is refused.

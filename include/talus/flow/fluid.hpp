@@ -96,6 +96,7 @@
 #pragma once
 #include <petscviewer.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -212,8 +213,10 @@ class Fluid {
   PetscErrorCode restore_face_coefficients(FaceCoefficients *f);
   PetscErrorCode update_diagnostics(PetscReal dt);
   PetscErrorCode check_finite() const;
-  // The checkpointed fields with their dataset names, in the order they are stored.
-  std::vector<std::pair<std::string, Vec>> checkpoint_fields() const;
+  // The checkpointed fields with their dataset names, in the order they are stored (an array:
+  // keep_state and restore_state list them every fluid take, without allocating).
+  using CheckpointFields = std::array<std::pair<const char *, Vec>, 15>;
+  CheckpointFields checkpoint_fields() const;
   PetscErrorCode get_stencil(const grid::Velocity &local, const grid::Velocity &out,
                              MomentumStencil *s) const;
   PetscErrorCode restore_stencil(const grid::Velocity &local, const grid::Velocity &out,
@@ -262,7 +265,7 @@ class Fluid {
     KeptState(const KeptState &) = delete;
     KeptState &operator=(const KeptState &) = delete;
     ~KeptState();
-    std::vector<Vec> fields;
+    std::array<Vec, std::tuple_size_v<CheckpointFields>> fields{};  // none before keep_state
     PetscInt step = 0;
     PetscReal dt_prev = 0.0;
     bool porous = false, has_source = false, has_drag = false;
