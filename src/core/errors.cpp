@@ -10,9 +10,13 @@ namespace talus {
 
 namespace {
 
-bool is_input_error(PetscErrorCode n) {
+// Errors whose message is a sentence for the user: bad input, and a solve that did not converge
+// (talus's messages for those name the step, the reason and the options to change; PETSc's own
+// say which solver and why). Any other code is a bug and keeps PETSc's traceback.
+bool is_user_facing(PetscErrorCode n) {
   return n == PETSC_ERR_USER_INPUT || n == PETSC_ERR_ARG_OUTOFRANGE || n == PETSC_ERR_FILE_OPEN ||
-         n == PETSC_ERR_FILE_READ || n == PETSC_ERR_FILE_UNEXPECTED || n == PETSC_ERR_ARG_WRONG;
+         n == PETSC_ERR_FILE_READ || n == PETSC_ERR_FILE_UNEXPECTED || n == PETSC_ERR_ARG_WRONG ||
+         n == PETSC_ERR_NOT_CONVERGED;
 }
 
 PetscErrorCode talus_error_handler(MPI_Comm comm, int line, const char *func, const char *file,
@@ -23,7 +27,7 @@ PetscErrorCode talus_error_handler(MPI_Comm comm, int line, const char *func, co
   MPI_Comm_size(PETSC_COMM_WORLD, &world_size);
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   const bool local = comm_size < world_size;
-  if (is_input_error(n)) {
+  if (is_user_facing(n)) {
     if (p == PETSC_ERROR_INITIAL && (local || rank == 0)) {
       std::fprintf(stderr, "talus: error: %s\n", mess ? mess : "(no message)");
       std::fflush(stderr);

@@ -26,6 +26,11 @@ set_tests_properties(check.cavity_rank_independent PROPERTIES
                      LABELS "verification;mpi" FIXTURES_REQUIRED "cavity_np1;cavity_np2;cavity_np4")
 
 # Bad input: each stops the run at start-up with a sentence naming the option.
+# A solve that does not converge stops all ranks with talus's sentence (the step, the reason, the
+# options to change), not PETSc's traceback: "talus: error:" is printed only by that path.
+talus_add_failure_test(NAME pressure_not_converged NP 2
+                       ARGS -options_file ${CAVITY} -pressure_ksp_max_it 1 -pressure_ksp_rtol 1e-14
+                       MESSAGE "talus: error: At step 1 the pressure Poisson solve \\(field phi\\) diverged: DIVERGED_ITS after 1 iterations.*-pressure_ksp_")
 talus_add_failure_test(NAME grid_zero_length ARGS -domain_length 1,0,1
                        MESSAGE "Option -domain_length = 0\\.? is out of range: it must be > 0")
 talus_add_failure_test(NAME grid_negative_length ARGS -domain_length 1,-2,1
