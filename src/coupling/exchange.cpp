@@ -163,7 +163,7 @@ PetscErrorCode MomentumExchange::restore_fluid_fraction(Vec fluid_fraction) {
 PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
                                               std::span<const Vec3> velocities, Vec velocity_local,
                                               Vec pressure_local, PetscReal fluid_density,
-                                              PetscReal fluid_viscosity) {
+                                              PetscReal fluid_viscosity, Vec source_local) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(sample_event_, 0, 0, 0, 0));
   const std::size_t n = spheres.size();
@@ -171,7 +171,7 @@ PetscErrorCode MomentumExchange::sample_fluid(const SphereView &spheres,
   rho_f_ = fluid_density;
   const bool pressure_force = forces_.buoyancy == FluidForces::Buoyancy::pressure_gradient;
   PetscCall(kernel_.gather(layout_, spheres.position, spheres.radius, eps_local_, 1, eps_p_));
-  PetscCall(cell_pressure_gradient(layout_, pressure_local, gradient_));
+  PetscCall(cell_pressure_gradient(layout_, pressure_local, eps_local_, source_local, gradient_));
   PetscCall(DMGlobalToLocal(vector_dm_, gradient_, INSERT_VALUES, gradient_local_));
   if (interpolation_ == Interpolation::trilinear) {
     PetscCall(interpolate_trilinear(layout_, velocity_local, 3, spheres.position, flat(u_f_)));

@@ -66,41 +66,55 @@ PetscErrorCode interpolate_trilinear(const CellLayout &layout, Vec local, PetscI
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode cell_pressure_gradient(const CellLayout &layout, Vec pressure_local, Vec gradient) {
+PetscErrorCode cell_pressure_gradient(const CellLayout &layout, Vec pressure_local,
+                                      Vec fluid_fraction_local, Vec source_local, Vec gradient) {
   PetscFunctionBeginUser;
+  PetscCheck(!source_local || fluid_fraction_local, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL,
+             "cell_pressure_gradient: the momentum source needs the fluid fraction it is per "
+             "unit fluid volume of");
   DM vdm;
-  PetscScalar ***p, ****g;
+  PetscScalar ***p, ***eps = nullptr, ****S = nullptr, ****g;
   PetscCall(VecGetDM(gradient, &vdm));
   PetscCall(DMDAVecGetArrayRead(layout.dm, pressure_local, &p));
+  if (source_local) {
+    PetscCall(DMDAVecGetArrayRead(layout.dm, fluid_fraction_local, &eps));
+    PetscCall(DMDAVecGetArrayDOFRead(vdm, source_local, &S));
+  }
   PetscCall(DMDAVecGetArrayDOF(vdm, gradient, &g));
-  const auto &s = layout.owned_start;
-  const auto &z = layout.owned_size;
-  for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
-    for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
-      for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
-        const PetscInt idx[3] = {i, j, k};
-        for (int d = 0; d < 3; ++d) {
-          if (layout.flat(d)) {
-            g[k][j][i][d] = 0.0;
-            continue;
-          }
-          const PetscInt n = layout.cells[d];
-          const bool wall_lo = !layout.periodic[d] && idx[d] == 0;
-          const bool wall_hi = !layout.periodic[d] && idx[d] == n - 1;
-          PetscInt e[3] = {0, 0, 0};
-          e[d] = 1;
-          auto at = [&](int m) { return p[k + m * e[2]][j + m * e[1]][i + m * e[0]]; };
-          PetscReal value;
-          if (wall_lo)
-            value = (at(1) - at(0)) / layout.spacing[d];
-          else if (wall_hi)
-            value = (at(0) - at(-1)) / layout.spacing[d];
-          else
-            value = (at(1) - at(-1)) / (2 * layout.spacing[d]);
-          g[k][j][i][d] = value;
-        }
+  PetscCall(layout.for_each_owned([&](PetscInt i, PetscInt j, PetscInt k) {
+    const PetscInt idx[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d) {
+      if (layout.flat(d)) {
+        g[k][j][i][d] = 0.0;
+        continue;
       }
+      const PetscInt e[3] = {d == 0, d == 1, d == 2};
+      // The pressure and X = S_d / eps of the cell m steps along d.
+      auto pressure = [&](int m) { return p[k + m * e[2]][j + m * e[1]][i + m * e[0]]; };
+      auto exchange = [&](int m) -> PetscReal {
+        if (!S) return 0.0;
+        const PetscInt a = i + m * e[0], b = j + m * e[1], c = k + m * e[2];
+        return S[c][b][a][d] / eps[c][b][a];
+      };
+      // Half cell on side m = -1, +1: (p_f - p_i) / (m h / 2), p_f from the face's balance.
+      const PetscReal h = layout.spacing[d];
+      auto half_cell = [&](int m) {
+        const PetscReal face =
+            0.5 * (pressure(m) - pressure(0)) + m * 0.25 * h * (exchange(0) - exchange(m));
+        return face / (m * 0.5 * h);
+      };
+      const bool wall_lo = !layout.periodic[d] && idx[d] == 0;
+      const bool wall_hi = !layout.periodic[d] && idx[d] == layout.cells[d] - 1;
+      g[k][j][i][d] = wall_lo   ? half_cell(1)
+                      : wall_hi ? half_cell(-1)
+                                : 0.5 * (half_cell(-1) + half_cell(1));
+    }
+  }));
   PetscCall(DMDAVecRestoreArrayRead(layout.dm, pressure_local, &p));
+  if (source_local) {
+    PetscCall(DMDAVecRestoreArrayRead(layout.dm, fluid_fraction_local, &eps));
+    PetscCall(DMDAVecRestoreArrayDOFRead(vdm, source_local, &S));
+  }
   PetscCall(DMDAVecRestoreArrayDOF(vdm, gradient, &g));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -17,7 +17,8 @@ dem::Vec3 to_eigen(const grid::Vec3 &v) { return dem::Vec3(v[0], v[1], v[2]); }
 }  // namespace
 
 CoupledBox::~CoupledBox() {
-  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_})
+  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_,
+                 &source_local_})
     VecDestroy(v);
 }
 
@@ -140,7 +141,8 @@ PetscErrorCode CoupledBox::initial_state() {
 
 PetscErrorCode CoupledBox::create_coupling_fields() {
   PetscFunctionBeginUser;
-  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_})
+  for (Vec *v : {&fluid_fraction_, &source_, &coefficient_, &velocity_local_, &pressure_local_,
+                 &source_local_})
     PetscCall(VecDestroy(v));
   PetscCall(coupling::CellLayout::create(grid_.cell_dm(), grid_.origin(), grid_.spacing(),
                                          &layout_));
@@ -150,6 +152,7 @@ PetscErrorCode CoupledBox::create_coupling_fields() {
   PetscCall(DMCreateLocalVector(grid_.cell_dm(), &pressure_local_));
   PetscCall(DMCreateGlobalVector(fluid_.vector_dm(), &source_));
   PetscCall(DMCreateLocalVector(coupling_.vector_dm(), &velocity_local_));
+  PetscCall(DMCreateLocalVector(coupling_.vector_dm(), &source_local_));
   PetscCall(PetscObjectSetName((PetscObject)fluid_fraction_, "fluid_fraction"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -220,7 +223,8 @@ PetscErrorCode CoupledBox::sample(const coupling::SphereView &view) {
   PetscFunctionBeginUser;
   const auto velocities = clumps() ? body_spheres_.velocities(dem_.particles())
                                    : std::span<const dem::Vec3>(b.velocity.data(), view.size());
-  PetscCall(coupling_.sample_fluid(view, velocities, velocity_local_, pressure_local_, rho_f_, mu_f_));
+  PetscCall(coupling_.sample_fluid(view, velocities, velocity_local_, pressure_local_, rho_f_,
+                                   mu_f_, source_local_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -347,6 +351,9 @@ PetscErrorCode CoupledBox::step(PetscReal t, PetscReal dt) {
   PetscCall(fluid_.cell_velocity(cell_velocity_));
   PetscCall(DMGlobalToLocal(coupling_.vector_dm(), cell_velocity_, INSERT_VALUES, velocity_local_));
   PetscCall(DMGlobalToLocal(grid_.cell_dm(), fluid_.pressure(), INSERT_VALUES, pressure_local_));
+  // The source the step that made this pressure took: the gradient splits it between half cells.
+  PetscCall(DMGlobalToLocal(coupling_.vector_dm(), fluid_.momentum_source(), INSERT_VALUES,
+                            source_local_));
   PetscCall(sphere_view(&view));
   PetscCall(sample(view));
   PetscCall(PetscLogStagePop());

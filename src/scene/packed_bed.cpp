@@ -18,9 +18,14 @@
 // Options: -packed_bed_layers k0,k1 (default the middle half of the z cells), -packed_bed_porosity
 // eps (default 0.5), -packed_bed_spheres_per_cell n (per axis, default 2). The flow: -bc_zmin
 // inflow -bc_zmin_velocity 0,0,U -bc_zmax outflow, x and y periodic, -gravity 0,0,0.
+// The grains' pressure-gradient force (-coupling_buoyancy pressure_gradient, the default) at the
+// end of the run, per unit solid volume (Pa/m, the sign of pressure_gradient): sum_p F_pres,z /
+// sum_p V_p over the whole bed (grains_gradient) and over the grains of its two end layers, the
+// cells next to clear liquid (end_grains_gradient). Both should be the packing's gradient: the
+// liquid's pressure force on the bed is its solid volume times it (Ergun's drop per length).
 // Time-series column (after CoupledBox's): pressure_gradient (Pa/m).
 // Output: packed_bed.csv (superficial_velocity, porosity, diameter, reynolds, pressure_gradient,
-// ergun, relative_error) and a RESULT line.
+// ergun, relative_error, grains_gradient, end_grains_gradient) and a RESULT line.
 // Cases: cases/verification/packed-bed/*.opts. Tests: tests/cases/coupling.cmake with
 // tests/verification/coupling_check.cpp.
 #include <cmath>
@@ -105,15 +110,51 @@ class PackedBedScene final : public CoupledBox {
                     mu = fluid_viscosity();
     const PetscReal ergun = drag::ergun_pressure_gradient(porosity_, diameter_, mu, rho, U);
     const PetscReal error = gradient_ / ergun - 1, re = rho * diameter_ * U / mu;
-    PetscCall(io::write_csv(ctx_.comm, ctx_.output_dir + "/packed_bed.csv",
-                            {"superficial_velocity", "porosity", "diameter", "reynolds",
-                             "pressure_gradient", "ergun", "relative_error"},
-                            {{U}, {porosity_}, {diameter_}, {re}, {gradient_}, {ergun}, {error}}));
+    PetscReal grains = 0.0, end_grains = 0.0;
+    PetscCall(grains_gradients(&grains, &end_grains));
+    PetscCall(io::write_csv(
+        ctx_.comm, ctx_.output_dir + "/packed_bed.csv",
+        {"superficial_velocity", "porosity", "diameter", "reynolds", "pressure_gradient", "ergun",
+         "relative_error", "grains_gradient", "end_grains_gradient"},
+        {{U},
+         {porosity_},
+         {diameter_},
+         {re},
+         {gradient_},
+         {ergun},
+         {error},
+         {grains},
+         {end_grains}}));
     PetscCall(PetscPrintf(ctx_.comm,
                           "RESULT packed_bed U=%g eps=%g d=%g Re=%.4g dp/dz=%.6g Ergun=%.6g "
-                          "relative_error=%.3e\n",
+                          "relative_error=%.3e grains=%.6g end_grains=%.6g\n",
                           (double)U, (double)porosity_, (double)diameter_, (double)re,
-                          (double)gradient_, (double)ergun, (double)error));
+                          (double)gradient_, (double)ergun, (double)error, (double)grains,
+                          (double)end_grains));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+
+  // The grains' pressure-gradient force per solid volume, whole bed and end layers (above).
+  PetscErrorCode grains_gradients(PetscReal *grains, PetscReal *end_grains) {
+    coupling::SphereView view;
+    PetscFunctionBeginUser;
+    PetscCall(sphere_view(&view));
+    const auto force = coupling_.pressure_force();
+    PetscCheck(force.size() == view.size(), ctx_.comm, PETSC_ERR_ORDER,
+               "packed_bed: %zu pressure forces for %zu spheres", force.size(), view.size());
+    // Force and solid volume, whole bed then end layers.
+    PetscReal sums[4] = {0, 0, 0, 0};
+    const PetscReal z0 = grid_.origin()[2], h = grid_.spacing()[2];
+    for (std::size_t p = 0; p < view.size(); ++p) {
+      const PetscInt k = static_cast<PetscInt>(std::floor((view.position[p][2] - z0) / h));
+      const PetscReal r = view.radius[p], volume = 4.0 / 3.0 * PETSC_PI * r * r * r;
+      sums[0] += force[p][2];
+      sums[1] += volume;
+      if (k == k0_ || k == k1_ - 1) sums[2] += force[p][2], sums[3] += volume;
+    }
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPIU_REAL, MPI_SUM, ctx_.comm));
+    *grains = sums[0] / sums[1];
+    *end_grains = sums[2] / sums[3];
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 

@@ -40,6 +40,14 @@ foreach(U 1e-3 3e-3 1e-2 3e-2)
                  -bc_zmin_velocity 0,0,${U}
                  LABELS verification CHECK CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
 endforeach()
+# The same bed's grains with -coupling_interpolation kernel (each reads its own cell): the
+# pressure-gradient force on the grains of the bed's end cells, and on the whole bed, is Ergun's
+# gradient times their volume within 1e-3 (include/talus/coupling/interpolation.hpp; 0.750 and
+# 0.958 of it with the central difference of the cell pressures).
+talus_add_case(NAME packed_bed_end_cells
+               ARGS -options_file ${_cpl}/packed-bed/packed_bed.opts -coupling_interpolation kernel
+               LABELS verification
+               CHECK CouplingCheck.GrainsInPackedBed*:CouplingCheck.PackedBed*:CouplingCheck.MomentumBalance*)
 # Liquid-fluidised bed: fixed-bed runs at 0.3 and 0.6 u_mf (Wen & Yu) and a fluidised run at 1.5
 # u_mf; the check (on the last run): the in-bed pressure gradient against Ergun at the bed's own
 # porosity within 5 %, u_mf where it carries the bed's weight within 15 % of Wen & Yu and 5 % of

@@ -2,7 +2,11 @@
 //  - trilinear interpolation reproduces a linear field exactly between cell centres, across a
 //    periodic side, and holds the first cell's value within half a cell of a wall;
 //  - the cell pressure gradient of a linear pressure is exact in every cell, walls included
-//    (one-sided there), so buoyancy is exact up to the walls.
+//    (one-sided there), so buoyancy is exact up to the walls;
+//  - with a momentum source that steps (a bed's ends), the gradient of a pressure that obeys the
+//    fluid's face balance (p_R - p_L) / h = R + (X_L + X_R) / 2, X = S / eps, is R + X_i in every
+//    cell, walls included: each cell keeps its own drag (the central difference read 3/4 of it
+//    in a bed's end cell and 1/4 in the clear cell beside it).
 #include <gtest/gtest.h>
 
 #include "coupling_test_support.hpp"
@@ -71,7 +75,7 @@ TEST(CouplingInterpolation, PressureGradientOfLinearPressureIsExactUpToWalls) {
         a[k][j][i] = 1e5 - 250.0 * g.layout.centre(1, j) - 13734.0 * g.layout.centre(2, k);
   ASSERT_EQ(DMDAVecRestoreArray(g.dm, p, &a), 0);
   ASSERT_EQ(DMGlobalToLocal(g.dm, p, INSERT_VALUES, p_local), 0);
-  ASSERT_EQ(talus::coupling::cell_pressure_gradient(g.layout, p_local, grad), 0);
+  ASSERT_EQ(talus::coupling::cell_pressure_gradient(g.layout, p_local, nullptr, nullptr, grad), 0);
   PetscScalar ****d;
   ASSERT_EQ(DMDAVecGetArrayDOFRead(g.vdm, grad, &d), 0);
   for (PetscInt k = 0; k < 4; ++k)
@@ -85,6 +89,57 @@ TEST(CouplingInterpolation, PressureGradientOfLinearPressureIsExactUpToWalls) {
   VecDestroy(&p);
   VecDestroy(&p_local);
   VecDestroy(&grad);
+}
+
+TEST(CouplingInterpolation, PressureGradientKeepsEachCellsExchange) {
+  Grid g;
+  // Along z (walls at both ends): a bed in layers 1-2 (eps 0.4, S_z = -3000 N/m^3) and a looser
+  // one in layer 3 (eps 0.7, S_z = -500), clear liquid elsewhere; R = -9810 Pa/m (gravity).
+  const PetscReal h = 0.1, R = -9810.0;
+  const PetscReal eps_of[4] = {1.0, 0.4, 0.4, 0.7}, source_of[4] = {0.0, -3000.0, -3000.0, -500.0};
+  std::vector<PetscReal> pz(4, 2e5);
+  for (int k = 1; k < 4; ++k)
+    pz[k] =
+        pz[k - 1] + h * (R + 0.5 * (source_of[k - 1] / eps_of[k - 1] + source_of[k] / eps_of[k]));
+  Vec p, p_local, eps, eps_local, S, S_local, grad;
+  ASSERT_EQ(DMCreateGlobalVector(g.dm, &p), 0);
+  ASSERT_EQ(DMCreateLocalVector(g.dm, &p_local), 0);
+  ASSERT_EQ(DMCreateGlobalVector(g.dm, &eps), 0);
+  ASSERT_EQ(DMCreateLocalVector(g.dm, &eps_local), 0);
+  ASSERT_EQ(DMCreateGlobalVector(g.vdm, &S), 0);
+  ASSERT_EQ(DMCreateLocalVector(g.vdm, &S_local), 0);
+  ASSERT_EQ(DMCreateGlobalVector(g.vdm, &grad), 0);
+  PetscScalar ***a, ***e, ****s;
+  ASSERT_EQ(DMDAVecGetArray(g.dm, p, &a), 0);
+  ASSERT_EQ(DMDAVecGetArray(g.dm, eps, &e), 0);
+  ASSERT_EQ(DMDAVecGetArrayDOF(g.vdm, S, &s), 0);
+  for (PetscInt k = 0; k < 4; ++k)
+    for (PetscInt j = 0; j < 5; ++j)
+      for (PetscInt i = 0; i < 6; ++i) {
+        a[k][j][i] = pz[k];
+        e[k][j][i] = eps_of[k];
+        s[k][j][i][0] = s[k][j][i][1] = 0.0;
+        s[k][j][i][2] = source_of[k];
+      }
+  ASSERT_EQ(DMDAVecRestoreArray(g.dm, p, &a), 0);
+  ASSERT_EQ(DMDAVecRestoreArray(g.dm, eps, &e), 0);
+  ASSERT_EQ(DMDAVecRestoreArrayDOF(g.vdm, S, &s), 0);
+  ASSERT_EQ(DMGlobalToLocal(g.dm, p, INSERT_VALUES, p_local), 0);
+  ASSERT_EQ(DMGlobalToLocal(g.dm, eps, INSERT_VALUES, eps_local), 0);
+  ASSERT_EQ(DMGlobalToLocal(g.vdm, S, INSERT_VALUES, S_local), 0);
+  ASSERT_EQ(talus::coupling::cell_pressure_gradient(g.layout, p_local, eps_local, S_local, grad),
+            0);
+  PetscScalar ****d;
+  ASSERT_EQ(DMDAVecGetArrayDOFRead(g.vdm, grad, &d), 0);
+  for (PetscInt k = 0; k < 4; ++k)
+    for (PetscInt j = 0; j < 5; ++j)
+      for (PetscInt i = 0; i < 6; ++i) {
+        EXPECT_NEAR(d[k][j][i][0], 0.0, 1e-9);
+        EXPECT_NEAR(d[k][j][i][1], 0.0, 1e-9);
+        EXPECT_NEAR(d[k][j][i][2], R + source_of[k] / eps_of[k], 1e-8) << k;
+      }
+  ASSERT_EQ(DMDAVecRestoreArrayDOFRead(g.vdm, grad, &d), 0);
+  for (Vec *v : {&p, &p_local, &eps, &eps_local, &S, &S_local, &grad}) VecDestroy(v);
 }
 
 }  // namespace

@@ -10,6 +10,15 @@
 //        dp/L = 150 (1-eps)^2 mu U / (eps^3 d^2) + 1.75 (1-eps) rho_f U^2 / (eps^3 d),
 //    within 5 %, recomputed here from the case's U, eps, d (observed 1e-12 for Re_p 1-30: the
 //    Gidaspow drag of a uniform bed is Ergun's law, and the discrete VANS balance keeps it);
+//  - packed_bed with -coupling_interpolation kernel (tests/cases/coupling.cmake,
+//    packed_bed_end_cells): the grains' pressure-gradient force -V_p grad p summed over the
+//    grains of the bed's two end cells (packed, beside clear liquid), and over the whole bed,
+//    per unit solid volume, is Ergun's gradient above within 1e-3 (observed +2.6e-4 and
+//    +1.3e-4 at U = 3 mm/s, +1.6e-4 and +0.8e-4 at 30 mm/s: the viscous stress of the
+//    interstitial velocity's step, part of the liquid's pressure there). Before the cell gradient
+//    kept each cell's drag (include/talus/coupling/interpolation.hpp) it was the central
+//    difference of the cell pressures: the end cells read 0.750 of Ergun's, the whole bed 0.958
+//    (10 + 2 x 3/4 of 12 layers), at every U;
 //  - fluidised_bed (cases/verification/fluidised-bed): runs at 0.3 and 0.6 times the Wen & Yu
 //    minimum fluidisation velocity are fixed beds (porosity 0.383 inside); the pressure gradient
 //    measured inside the bed, between the centres of cell layers 3 and 7, matches Ergun's
@@ -109,6 +118,19 @@ TEST(CouplingCheck, PackedBedPressureGradientMatchesErgun) {
   EXPECT_NEAR(measured, ergun, 0.05 * ergun);
   std::printf("U %.3g m/s (Re_p %.3g): dp/dz %.6g Pa/m, Ergun %.6g Pa/m, error %.2e\n", U,
               r.at("reynolds")[0], measured, ergun, measured / ergun - 1);
+}
+
+TEST(CouplingCheck, GrainsInPackedBedFeelErgunsGradient) {
+  const auto r = read_csv(case_output_dir() + "/packed_bed.csv");
+  const double U = r.at("superficial_velocity")[0], eps = r.at("porosity")[0],
+               d = r.at("diameter")[0];
+  const double ergun = ergun_gradient(eps, d, 1e-3, 1000, U);  // the case's water
+  for (const char *column : {"end_grains_gradient", "grains_gradient"}) {
+    const double measured = r.at(column)[0];
+    EXPECT_NEAR(measured, ergun, 1e-3 * ergun) << column;
+    std::printf("U %.3g m/s: %s %.6g Pa/m, Ergun %.6g Pa/m, error %.2e\n", U, column, measured,
+                ergun, measured / ergun - 1);
+  }
 }
 
 // The fluidised-bed runs `name`_U<velocity> are siblings of this check's case output

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <type_traits>
 
 #include "talus/core/petsc_compat.hpp"
 
@@ -55,6 +56,24 @@ struct CellLayout {
   }
   // Does this rank own the cell containing x (the rule parallel ownership uses)?
   bool owns_point(const Vec3 &x) const;
+
+  // Calls f(i, j, k) for each cell this rank owns, k outermost (the DMDA's storage order). f
+  // returns void or PetscErrorCode; an error stops the walk and is passed on.
+  template <class F>
+  PetscErrorCode for_each_owned(F &&f) const {
+    PetscFunctionBeginUser;
+    const auto &s = owned_start;
+    const auto &z = owned_size;
+    for (PetscInt k = s[2]; k < s[2] + z[2]; ++k)
+      for (PetscInt j = s[1]; j < s[1] + z[1]; ++j)
+        for (PetscInt i = s[0]; i < s[0] + z[0]; ++i) {
+          if constexpr (std::is_void_v<std::invoke_result_t<F &, PetscInt, PetscInt, PetscInt>>)
+            f(i, j, k);
+          else
+            PetscCall(f(i, j, k));
+        }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
 };
 
 }  // namespace talus::coupling

@@ -7,7 +7,8 @@
 //  1. update_fluid_fraction: solid fraction phi from the spheres (ParticleKernel), smoothed
 //     (Smoother, -coupling_smoothing_length), fluid fraction eps = 1 - phi;
 //  2. sample_fluid: at every sphere the fluid fraction (kernel weights), the fluid velocity u_f
-//     and the pressure gradient (-coupling_interpolation), then beta_p from the drag law
+//     and the pressure gradient (-coupling_interpolation; the cell gradient of the fluid's
+//     face balance, interpolation.hpp), then beta_p from the drag law
 //     (-drag_model, include/talus/drag/drag_law.hpp) at the slip Reynolds number, held for the
 //     step, and the buoyancy F_pres (-coupling_buoyancy, fluid_forces.hpp): -V_p grad p, or
 //     Archimedes' -rho_f V_p g;
@@ -205,10 +206,13 @@ class MomentumExchange {
   // is bit-identical to the uninterrupted run's.
   PetscErrorCode restore_fluid_fraction(Vec fluid_fraction);
   // Step 2. `velocity_local` (dof 3, vector_dm) and `pressure_local` (layout.dm) are ghosted
-  // local vectors with up-to-date ghosts; `velocities` the spheres' current velocities.
+  // local vectors with up-to-date ghosts; `velocities` the spheres' current velocities;
+  // `source_local` (dof 3, vector_dm, ghosted) the momentum source S the fluid step that made
+  // the pressure took (Fluid::momentum_source), which the pressure gradient splits between
+  // half cells (interpolation.hpp); nullptr: none.
   PetscErrorCode sample_fluid(const SphereView &spheres, std::span<const Vec3> velocities,
                               Vec velocity_local, Vec pressure_local, PetscReal fluid_density,
-                              PetscReal fluid_viscosity);
+                              PetscReal fluid_viscosity, Vec source_local = nullptr);
   // Step 3, one DEM sub-step h; `other_force` (contacts, N) may be empty. Collective (the
   // explicit-scheme check).
   PetscErrorCode kick(const SphereView &spheres, PetscReal h, const Vec3 &gravity,

@@ -149,6 +149,7 @@ class Fluid {
   // grid.cell_dm()); the momentum equation gets S + K (u^n - u^{n+1}) per unit volume (above).
   // Either may be nullptr: zero. Default: none.
   PetscErrorCode set_momentum_exchange(Vec source, Vec coefficient);
+  Vec momentum_source() const { return source_; }  // S the last step took (zero: none)
 
   // Collective: writes (reads) the state above into (from) group /flow of the open viewer. A
   // checkpoint without /flow, or of another grid, is refused with a message.

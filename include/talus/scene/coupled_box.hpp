@@ -200,6 +200,7 @@ class CoupledBox : public FluidBox {
   parallel::DemState dem_state() { return {dem_, dem_exchange_, insertion_, removal_}; }
 
   Vec velocity_local_ = nullptr, pressure_local_ = nullptr;  // ghosted copies for sampling
+  Vec source_local_ = nullptr;  // the fluid's momentum source S, ghosted, for the grad p
   coupling::BodySpheres body_spheres_;
   io::FieldWriter coupling_writer_;
   dem::ParticleOutput particle_writer_;
