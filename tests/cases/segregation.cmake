@@ -65,7 +65,10 @@ talus_add_case(NAME segregation_sheared_pressure_gradient
 # segregation_local_step_3.5e-3: -coupling_fluid_drag reaction_local, as the Couette opts run
 # it, against segregation_reaction_step_8.75e-4, the smoothed reaction as they ran it before
 # (SegregationLocalStep). The DEM work is the same at every fluid step (0.3 s of 4.5 us
-# sub-steps): 1-3 min each on a loaded machine.
+# sub-steps): 1-3 min each on a loaded machine. They compare fluid-drag treatments at one
+# buoyancy, Archimedes', with which their bounds were measured; with the Couette files'
+# pressure_gradient the local-step pair passes too (drag -0.18 %, grain kinetic energy -2.8 %,
+# worst grain velocity bin 3.4 %, liquid kinetic energy +0.01 %).
 function(talus_segregation_step name fluid_drag step)
   talus_add_case(NAME ${name}
                  ARGS -options_file ${TALUS_DIR}/cases/couette-segregation/di_felice.opts
