@@ -9,6 +9,8 @@
 //    in a bed's end cell and 1/4 in the clear cell beside it).
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "coupling_test_support.hpp"
 #include "talus/coupling/interpolation.hpp"
 
@@ -61,6 +63,19 @@ TEST(CouplingInterpolation, TrilinearIsExactForLinearFields) {
   VecDestroy(&local);
 }
 
+// Every cell's gradient (all three components) against expected(k), k the z layer.
+void expect_gradient(const Grid &g, Vec grad, const std::function<Vec3(PetscInt)> &expected,
+                     double tolerance) {
+  PetscScalar ****d;
+  ASSERT_EQ(DMDAVecGetArrayDOFRead(g.vdm, grad, &d), 0);
+  for (PetscInt k = 0; k < 4; ++k)
+    for (PetscInt j = 0; j < 5; ++j)
+      for (PetscInt i = 0; i < 6; ++i)
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(d[k][j][i][c], expected(k)[c], tolerance) << "component " << c << " k " << k;
+  ASSERT_EQ(DMDAVecRestoreArrayDOFRead(g.vdm, grad, &d), 0);
+}
+
 TEST(CouplingInterpolation, PressureGradientOfLinearPressureIsExactUpToWalls) {
   Grid g;
   Vec p, p_local, grad;
@@ -76,16 +91,8 @@ TEST(CouplingInterpolation, PressureGradientOfLinearPressureIsExactUpToWalls) {
   ASSERT_EQ(DMDAVecRestoreArray(g.dm, p, &a), 0);
   ASSERT_EQ(DMGlobalToLocal(g.dm, p, INSERT_VALUES, p_local), 0);
   ASSERT_EQ(talus::coupling::cell_pressure_gradient(g.layout, p_local, nullptr, nullptr, grad), 0);
-  PetscScalar ****d;
-  ASSERT_EQ(DMDAVecGetArrayDOFRead(g.vdm, grad, &d), 0);
-  for (PetscInt k = 0; k < 4; ++k)
-    for (PetscInt j = 0; j < 5; ++j)
-      for (PetscInt i = 0; i < 6; ++i) {
-        EXPECT_NEAR(d[k][j][i][0], 0.0, 1e-9);
-        EXPECT_NEAR(d[k][j][i][1], -250.0, 1e-9);
-        EXPECT_NEAR(d[k][j][i][2], -13734.0, 1e-9);
-      }
-  ASSERT_EQ(DMDAVecRestoreArrayDOFRead(g.vdm, grad, &d), 0);
+  expect_gradient(
+      g, grad, [](PetscInt) { return Vec3(0.0, -250.0, -13734.0); }, 1e-9);
   VecDestroy(&p);
   VecDestroy(&p_local);
   VecDestroy(&grad);
@@ -129,16 +136,8 @@ TEST(CouplingInterpolation, PressureGradientKeepsEachCellsExchange) {
   ASSERT_EQ(DMGlobalToLocal(g.vdm, S, INSERT_VALUES, S_local), 0);
   ASSERT_EQ(talus::coupling::cell_pressure_gradient(g.layout, p_local, eps_local, S_local, grad),
             0);
-  PetscScalar ****d;
-  ASSERT_EQ(DMDAVecGetArrayDOFRead(g.vdm, grad, &d), 0);
-  for (PetscInt k = 0; k < 4; ++k)
-    for (PetscInt j = 0; j < 5; ++j)
-      for (PetscInt i = 0; i < 6; ++i) {
-        EXPECT_NEAR(d[k][j][i][0], 0.0, 1e-9);
-        EXPECT_NEAR(d[k][j][i][1], 0.0, 1e-9);
-        EXPECT_NEAR(d[k][j][i][2], R + source_of[k] / eps_of[k], 1e-8) << k;
-      }
-  ASSERT_EQ(DMDAVecRestoreArrayDOFRead(g.vdm, grad, &d), 0);
+  expect_gradient(
+      g, grad, [&](PetscInt k) { return Vec3(0.0, 0.0, R + source_of[k] / eps_of[k]); }, 1e-8);
   for (Vec *v : {&p, &p_local, &eps, &eps_local, &S, &S_local, &grad}) VecDestroy(v);
 }
 
