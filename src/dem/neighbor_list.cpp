@@ -47,21 +47,40 @@ void NeighborList::save_history(const ParticleStore &store) {
     SphereKey a = reference_keys_[first[k]], b = reference_keys_[second[k]];
     const bool reversed = b < a;
     if (reversed) std::swap(a, b);
-    saved_pairs_.push_back({a, b, oriented(pair_history[k], reversed)});
+    saved_pairs_.add(a, b, oriented(pair_history[k], reversed));
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
     if (has_history(wall_history[k]))
-      saved_walls_.push_back({reference_keys_[wall_sphere[k]],
-                              static_cast<SphereKey>(wall_index[k]), wall_history[k]});
+      saved_walls_.add(reference_keys_[wall_sphere[k]], static_cast<SphereKey>(wall_index[k]),
+                       wall_history[k]);
   for (const HistoryRecord &r : imported_) {
     if (r.b & kWallKey)
-      saved_walls_.push_back({r.a, r.b & ~kWallKey, r.h});
+      saved_walls_.add(r.a, r.b & ~kWallKey, r.h);
     else
-      saved_pairs_.push_back({r.a, r.b, r.h});
+      saved_pairs_.add(r.a, r.b, r.h);
   }
   imported_.clear();
-  std::sort(saved_pairs_.begin(), saved_pairs_.end());
-  std::sort(saved_walls_.begin(), saved_walls_.end());
+  saved_pairs_.index();
+  saved_walls_.index();
+}
+
+void NeighborList::SavedHistory::index() {
+  int bits = 1;  // at least two buckets (a shift by 64 would be undefined)
+  while ((std::size_t(1) << bits) < records_.size() && bits < 31) ++bits;
+  shift_ = 64 - bits;
+  const std::size_t nbuckets = std::size_t(1) << bits;
+  start_.assign(nbuckets + 1, 0);
+  bucket_.resize(records_.size());
+  for (std::size_t r = 0; r < records_.size(); ++r) {
+    bucket_[r] = static_cast<std::uint32_t>(bucket_of(records_[r].a, records_[r].b));
+    ++start_[bucket_[r] + 1];
+  }
+  for (std::size_t c = 0; c < nbuckets; ++c) start_[c + 1] += start_[c];
+  sorted_.resize(records_.size());
+  // Back to front from the bucket ends, as CellGrid::build: records keep their order in a bucket.
+  for (std::size_t r = records_.size(); r-- > 0;) sorted_[--start_[bucket_[r] + 1]] = records_[r];
+  for (std::size_t c = 0; c < nbuckets; ++c) start_[c] = start_[c + 1];
+  start_[nbuckets] = static_cast<PetscInt>(records_.size());
 }
 
 namespace {
@@ -282,12 +301,10 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
   reference_keys_.resize(n);
   for (PetscInt i = 0; i < n; ++i) reference_keys_[i] = sphere_key(b.id[s.body[i]], s.local[i]);
   for (std::size_t k = 0; k < first.size() && !saved_pairs_.empty(); ++k) {
-    SavedHistory probe{reference_keys_[first[k]], reference_keys_[second[k]], {}};
-    const bool reversed = probe.b < probe.a;
-    if (reversed) std::swap(probe.a, probe.b);
-    auto it = std::lower_bound(saved_pairs_.begin(), saved_pairs_.end(), probe);
-    if (it != saved_pairs_.end() && it->a == probe.a && it->b == probe.b)
-      pair_history[k] = oriented(it->h, reversed);
+    SphereKey lo = reference_keys_[first[k]], hi = reference_keys_[second[k]];
+    const bool reversed = hi < lo;
+    if (reversed) std::swap(lo, hi);
+    if (const ContactHistory *h = saved_pairs_.find(lo, hi)) pair_history[k] = oriented(*h, reversed);
   }
 
   wall_sphere.clear();
@@ -303,9 +320,9 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
   }
   wall_history.assign(wall_sphere.size(), ContactHistory{});
   for (std::size_t k = 0; k < wall_sphere.size() && !saved_walls_.empty(); ++k) {
-    const SavedHistory probe{reference_keys_[wall_sphere[k]], static_cast<SphereKey>(wall_index[k]), {}};
-    auto it = std::lower_bound(saved_walls_.begin(), saved_walls_.end(), probe);
-    if (it != saved_walls_.end() && it->a == probe.a && it->b == probe.b) wall_history[k] = it->h;
+    const ContactHistory *h =
+        saved_walls_.find(reference_keys_[wall_sphere[k]], static_cast<SphereKey>(wall_index[k]));
+    if (h) wall_history[k] = *h;
   }
 
   reference_positions_.assign(s.position.begin(), s.position.end());

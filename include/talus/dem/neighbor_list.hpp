@@ -137,13 +137,39 @@ class NeighborList {
   void consider_pair(const ParticleStore &store, PetscInt i, PetscInt j);
   std::vector<Level> levels_;
   std::vector<std::int32_t> level_of_;
-  // History carried over a rebuild: (key of pair, history), sorted by key.
-  struct SavedHistory {
-    SphereKey a, b;
-    ContactHistory h;
-    bool operator<(const SavedHistory &o) const { return a < o.a || (a == o.a && b < o.b); }
+  // History carried over a rebuild, found by its pair of keys: the records grouped by a hash
+  // of the keys into about one bucket per record with a counting sort (CSR starts), so a
+  // lookup compares about one record, and no comparison sort is needed. It replaced a sorted
+  // array and binary search: their branches were 11 % of all mispredictions of the pour.
+  class SavedHistory {
+   public:
+    void clear() { records_.clear(); }
+    void add(SphereKey a, SphereKey b, const ContactHistory &h) { records_.push_back({a, b, h}); }
+    bool empty() const { return records_.empty(); }
+    // Groups the added records into buckets (after the last add, before find).
+    void index();
+    // The history of pair (a, b), or null. A key pair added twice finds its first record.
+    const ContactHistory *find(SphereKey a, SphereKey b) const {
+      const std::size_t bucket = bucket_of(a, b);
+      for (PetscInt r = start_[bucket]; r < start_[bucket + 1]; ++r)
+        if (sorted_[r].a == a && sorted_[r].b == b) return &sorted_[r].h;
+      return nullptr;
+    }
+
+   private:
+    struct Record {
+      SphereKey a, b;
+      ContactHistory h;
+    };
+    std::size_t bucket_of(SphereKey a, SphereKey b) const {  // the high bits of a multiplicative hash
+      return static_cast<std::size_t>(((a * 0x9E3779B97F4A7C15ull) ^ (b * 0xC2B2AE3D27D4EB4Full)) >> shift_);
+    }
+    std::vector<Record> records_, sorted_;
+    std::vector<PetscInt> start_ = {0, 0, 0};  // two empty buckets before the first index()
+    std::vector<std::uint32_t> bucket_;  // scratch: the bucket of each record
+    int shift_ = 63;                     // 64 - log2(bucket count)
   };
-  std::vector<SavedHistory> saved_pairs_, saved_walls_;
+  SavedHistory saved_pairs_, saved_walls_;
   std::vector<HistoryRecord> imported_;  // unpacked, waiting for the next build
 };
 
