@@ -51,7 +51,14 @@ struct BodyRows {
   const Vec3 angle = L * dt_over_I;
   if (angle.squaredNorm() > 0) {
     Quat r = rotation_by(angle) * *q;
-    r.coeffs() *= 1.0 / r.norm();  // normalized() would divide four times
+    // The product of two unit quaternions is unit to rounding, |r|^2 = 1 + e with e ~ 1e-16:
+    // one Newton step for 1/sqrt(1 + e), (3 - |r|^2) / 2, is exact to e^2 ~ 1e-32 and keeps
+    // |q| = 1 as well as dividing by the norm does, without the square root and the division
+    // (they were 40 % of the kick-drift pass's time at 10,000 spheres: the end of a long
+    // dependency chain per body; perf). A quaternion farther from unit (set by hand) is
+    // normalised exactly.
+    const PetscReal n2 = r.squaredNorm();
+    r.coeffs() *= std::abs(n2 - 1.0) < 1e-8 ? 0.5 * (3.0 - n2) : 1.0 / std::sqrt(n2);
     *q = r;
   }
 }
@@ -152,6 +159,37 @@ void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity
     kick_body(b, i, h, g);
     drift_body(b, i, dt);
   }
+}
+
+PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
+                           const Vec3 *reference) {
+  Bodies &bodies = store.bodies();
+  const BodyRows b(bodies);
+  const Vec3 g = gravity;
+  Vec3 *force = bodies.force.data(), *torque = bodies.torque.data();
+  const PetscInt *first = bodies.first_sphere.data();
+  const std::int32_t *count = bodies.sphere_count.data();
+  Vec3 *sphere = store.spheres().position.data();
+  PetscReal moved2 = 0.0;
+  for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
+    if (!(b.flags[i] & kFrozen)) {
+      kick_body(b, i, h, g);
+      drift_body(b, i, dt);
+    }
+    // The kick consumed them: zeroed here, the contact pass need not sweep the bodies again.
+    force[i].setZero();
+    torque[i].setZero();
+    const PetscInt s = first[i];
+    if (count[i] == 1) {  // a single sphere sits at its body's centre
+      sphere[s] = b.position[i];
+      if (reference) moved2 = std::max(moved2, (sphere[s] - reference[s]).squaredNorm());
+      continue;
+    }
+    store.update_spheres_of(i);
+    if (reference)
+      for (PetscInt k = s; k < s + count[i]; ++k) moved2 = std::max(moved2, (sphere[k] - reference[k]).squaredNorm());
+  }
+  return moved2;
 }
 
 PetscReal drift_bound(const ParticleStore &store, PetscReal dt) {

@@ -319,6 +319,16 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
 
 bool NeighborList::stale(const ParticleStore &store,
                          const std::vector<std::unique_ptr<Wall>> &walls) const {
+  if (store.layout_version() != reference_layout_) return true;
+  PetscReal moved2 = 0.0;
+  const auto &x = store.spheres().position;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    moved2 = std::max(moved2, (x[i] - reference_positions_[i]).squaredNorm());
+  return stale_after(moved2, store, walls);
+}
+
+bool NeighborList::stale_after(PetscReal moved2, const ParticleStore &store,
+                               const std::vector<std::unique_ptr<Wall>> &walls) const {
   if (store.layout_version() != reference_layout_ || wall_reference_.size() != walls.size())
     return true;
   // No spheres: no pair can form until a body arrives, which changes the layout. (Without
@@ -329,12 +339,7 @@ bool NeighborList::stale(const ParticleStore &store,
   for (std::size_t w = 0; w < walls.size(); ++w)
     wall_move = std::max(wall_move, (walls[w]->origin() - wall_reference_[w]).norm());
   const PetscReal allowed = 0.5 * skin_ - wall_move;
-  if (allowed <= 0) return true;
-  const PetscReal allowed2 = allowed * allowed;
-  const auto &x = store.spheres().position;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if ((x[i] - reference_positions_[i]).squaredNorm() > allowed2) return true;
-  return false;
+  return allowed <= 0 || moved2 > allowed * allowed;
 }
 
 PetscReal NeighborList::margin(const ParticleStore &store,

@@ -150,12 +150,17 @@ void ParticleStore::update_owned_spheres() {
       sphere_position[first] = body_position[b];
       continue;
     }
-    const BodyTemplate &t = templates_[bodies_.template_index[b]];
-    const Eigen::Matrix3d R = bodies_.orientation[b].toRotationMatrix();
-    const PetscReal d = bodies_.diameter[b];
-    for (std::int32_t k = 0; k < bodies_.sphere_count[b]; ++k)
-      spheres_.position[first + k] = bodies_.position[b] + d * (R * t.sphere_offsets[k]);
+    update_spheres_of(b);
   }
+}
+
+void ParticleStore::update_spheres_of(PetscInt b) {
+  const BodyTemplate &t = templates_[bodies_.template_index[b]];
+  const Eigen::Matrix3d R = bodies_.orientation[b].toRotationMatrix();
+  const PetscReal d = bodies_.diameter[b];
+  const PetscInt first = bodies_.first_sphere[b];
+  for (std::int32_t k = 0; k < bodies_.sphere_count[b]; ++k)
+    spheres_.position[first + k] = bodies_.position[b] + d * (R * t.sphere_offsets[k]);
 }
 
 void ParticleStore::clear_ghosts() {
@@ -206,9 +211,8 @@ PetscReal ParticleStore::max_bounding_radius() const {
   return r;
 }
 
-void ParticleStore::zero_forces() {
-  for (auto &f : bodies_.force) f.setZero();
-  for (auto &t : bodies_.torque) t.setZero();
+void ParticleStore::zero_forces(PetscInt from) {
+  for (std::size_t b = from; b < bodies_.size(); ++b) bodies_.force[b].setZero(), bodies_.torque[b].setZero();
 }
 
 }  // namespace talus::dem

@@ -190,7 +190,9 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   PetscFunctionBeginUser;
   PetscCall(refresh_neighbors());
   PetscCall(PetscLogEventBegin(contact_event_, 0, 0, 0, 0));
-  particles_.zero_forces();
+  // After kick_drift_place only the ghost rows still hold old forces.
+  particles_.zero_forces(owned_forces_zeroed_ ? particles_.owned_bodies() : 0);
+  owned_forces_zeroed_ = false;
   stats_ = ContactStats{};
   // Without rolling resistance no model reads the rolling inputs or writes torque_i/torque_j.
   const bool rolling = rolling_->adds_torque();
@@ -414,10 +416,22 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   // it is taken after the drift, and so is the step limit: plain velocity Verlet then kicks and
   // drifts in one pass over the bodies (kick_drift). A step over the limit still stops the run.
   PetscReal room = after_drift_ ? neighbors_.margin(particles_, walls_) : PETSC_MAX_REAL;
+  // One rank, plain velocity Verlet: the kick, the drift, the spheres' placement, the zeroing
+  // of the consumed forces and the displacement scan of the staleness test in one sweep.
+  const bool one_sweep = !velocity_kick_ && !after_drift_;
+  PetscReal moved2 = 0.0;
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
   if (velocity_kick_) {
     PetscCall(half_kick());
     drift(b, particles_.owned_bodies(), dt);
+  } else if (one_sweep) {
+    // Ghost spheres (none without exchange hooks, but a store may hold some) keep the scan.
+    const Vec3 *reference = particles_.total_spheres() == particles_.owned_spheres()
+                                ? neighbors_.reference_positions(particles_)
+                                : nullptr;
+    moved2 = kick_drift_place(particles_, 0.5 * dt, gravity_, dt, reference);
+    owned_forces_zeroed_ = true;
+    if (!reference) moved2 = -1.0;  // stale() decides
   } else {
     kick_drift(b, particles_.owned_bodies(), 0.5 * dt, gravity_, dt);
   }
@@ -438,7 +452,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
              (double)rayleigh_fraction_, (double)dashpot_contacts_);
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
   for (auto &w : walls_) w->advance(dt);
-  particles_.update_owned_spheres();
+  if (!one_sweep) particles_.update_owned_spheres();
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   // Re-sort when every list is rebuilt anyway (parallel: the global decision, so all ranks
   // migrate and build their halo from scratch; one rank: this list is stale). One scan for
@@ -457,7 +471,8 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
                  "options file.");
     }
   } else {
-    const bool stale = neighbors_.stale(particles_, walls_);
+    const bool stale = moved2 >= 0 && one_sweep ? neighbors_.stale_after(moved2, particles_, walls_)
+                                                : neighbors_.stale(particles_, walls_);
     if (sort_due && stale) PetscCall(sort_bodies());
     list_known_fresh_ = !stale;
   }

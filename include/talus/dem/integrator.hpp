@@ -27,6 +27,16 @@ void drift(Bodies &bodies, PetscInt owned, PetscReal dt);
 // depends on that body alone), with each body's columns read once instead of twice (the two
 // passes were a fifth of a pour's instructions and half its L1 read misses).
 void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity, PetscReal dt);
+// One rank without exchange hooks (DemSystem::step): kick_drift, bit for bit, fused with
+// what follows the drift there, so that the owned bodies are swept once instead of four times:
+// the owned spheres are placed (ParticleStore::update_owned_spheres), the owned bodies' force
+// and torque, consumed by the kick, are zeroed (ParticleStore::zero_forces), and the largest
+// squared displacement of an owned sphere from `reference` (the neighbour list's positions at
+// its build, indexed like the spheres; null: not wanted) is returned for the staleness test
+// (NeighborList::stale_after). Covered by the pour and impact cases (time series unchanged) and
+// tests/unit/dem_system_test.cpp.
+PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
+                           const Vec3 *reference);
 // An upper bound on how far any sphere of the owned bodies moves in the next drift(dt), from
 // the (kicked) velocities and angular momenta now in the rows: |v| dt for the centre, plus for
 // clumps the chord of the rotation, at most 3 dt |L| / I_min times the distance of the

@@ -69,6 +69,15 @@ class NeighborList {
   // True when the list must be rebuilt before the next force evaluation: a sphere moved more
   // than skin/2 (walls' translation included), or spheres were added, removed or exchanged.
   bool stale(const ParticleStore &store, const std::vector<std::unique_ptr<Wall>> &walls) const;
+  // The same test given the largest squared displacement `moved2` of the spheres from
+  // reference_positions() (found by a pass that moves them anyway: kick_drift_place).
+  bool stale_after(PetscReal moved2, const ParticleStore &store,
+                   const std::vector<std::unique_ptr<Wall>> &walls) const;
+  // Sphere positions at the build, indexed like the store's spheres; null when the layout
+  // changed since (the list is stale whatever the positions).
+  const Vec3 *reference_positions(const ParticleStore &store) const {
+    return store.layout_version() == reference_layout_ ? reference_positions_.data() : nullptr;
+  }
   // How much farther every owned sphere may still move before the list is stale: skin/2 minus
   // the largest wall translation and the largest owned-sphere displacement since the build;
   // -PETSC_MAX_REAL when spheres were added, removed or exchanged. Parallel runs reduce it

@@ -188,6 +188,8 @@ class ParticleStore {
   PetscErrorCode reorder_bodies(std::span<const PetscInt> order);
   // Recomputes world positions of owned spheres from body position and orientation.
   void update_owned_spheres();
+  // The same for the spheres of owned body b alone.
+  void update_spheres_of(PetscInt b);
 
   // Ghost bodies and spheres (filled by the parallel part), always after the owned ones.
   void clear_ghosts();
@@ -208,8 +210,8 @@ class ParticleStore {
   Spheres &spheres() { return spheres_; }
   const Spheres &spheres() const { return spheres_; }
 
-  // Sets force and torque of every body (owned and ghost) to zero.
-  void zero_forces();
+  // Sets force and torque of every body (owned and ghost) from index `from` on to zero.
+  void zero_forces(PetscInt from = 0);
   // Changes whenever bodies or spheres are added, removed or exchanged, so that index-based
   // caches (the neighbour list) know they must be rebuilt.
   std::uint64_t layout_version() const { return layout_version_; }

@@ -176,6 +176,7 @@ class DemSystem {
   std::vector<ContactGeometry> geometry_;
   std::vector<PetscInt> candidate_;
   ContactStats stats_;
+  bool owned_forces_zeroed_ = false;  // by kick_drift_place, for the next contact pass
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   PetscReal skin_fraction_ = 0.5;
   PetscReal contact_fraction_ = 0.2;
