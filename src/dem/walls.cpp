@@ -11,21 +11,14 @@ namespace talus::dem {
 
 namespace {
 
-// A half-space: spheres on the side of `normal` touch it when closer than their radius.
+// A half-space, evaluated by Wall::touch itself (inline).
 class PlaneWall final : public Wall {
  public:
   PlaneWall(std::string name, int material, const Vec3 &point, const Vec3 &normal,
             const Vec3 &velocity)
-      : Wall(std::move(name), material, point, velocity), normal_(normal.normalized()) {}
-  bool touch(const Vec3 &c, PetscReal r, PetscReal margin, WallContact *out) const override {
-    const PetscReal s = (c - origin_).dot(normal_);
-    if (s >= r + margin) return false;
-    *out = {normal_, r - s, c - s * normal_};
-    return true;
+      : Wall(std::move(name), material, point, velocity) {
+    set_plane(normal.normalized());
   }
-
- private:
-  Vec3 normal_;
 };
 
 // A finite rectangle, touched from both sides, its edges and corners included: the contact
@@ -37,7 +30,7 @@ class RectangleWall final : public Wall {
       : Wall(std::move(name), material, centre, velocity),
         u_(u.normalized()), v_(v.normalized()), half_u_(u.norm()), half_v_(v.norm()),
         normal_(u.cross(v).normalized()) {}
-  bool touch(const Vec3 &c, PetscReal r, PetscReal margin, WallContact *out) const override {
+  bool touch_shape(const Vec3 &c, PetscReal r, PetscReal margin, WallContact *out) const override {
     const Vec3 d = c - origin_;
     const PetscReal a = std::clamp(d.dot(u_), -half_u_, half_u_);
     const PetscReal b = std::clamp(d.dot(v_), -half_v_, half_v_);
@@ -63,8 +56,10 @@ class CylinderWall final : public Wall {
   CylinderWall(std::string name, int material, const Vec3 &start, const Vec3 &axis, PetscReal R,
                PetscReal length, bool inside, PetscReal spin, const Vec3 &velocity)
       : Wall(std::move(name), material, start, velocity), axis_(axis.normalized()), radius_(R),
-        length_(length), inside_(inside), spin_(spin) {}
-  bool touch(const Vec3 &c, PetscReal r, PetscReal margin, WallContact *out) const override {
+        length_(length), inside_(inside), spin_(spin) {
+    set_spinning();
+  }
+  bool touch_shape(const Vec3 &c, PetscReal r, PetscReal margin, WallContact *out) const override {
     const Vec3 d = c - origin_;
     const PetscReal along = d.dot(axis_);
     if (length_ > 0 && (along < 0 || along > length_)) return false;
@@ -77,7 +72,7 @@ class CylinderWall final : public Wall {
     *out = {inside_ ? Vec3(-radial) : radial, overlap, origin_ + along * axis_ + radius_ * radial};
     return true;
   }
-  Vec3 velocity_at(const Vec3 &p) const override {
+  Vec3 surface_velocity(const Vec3 &p) const override {
     return velocity_ + spin_ * axis_.cross(p - origin_);
   }
 

@@ -36,15 +36,25 @@ struct WallContact {
   Vec3 point;         // the wall point nearest to the sphere centre
 };
 
+// Planes (the walls of a box: in the pour nearly every wall candidate) are evaluated inline,
+// with no virtual call; the other shapes through touch_shape and surface_velocity. The two
+// virtual calls per sphere-wall candidate and step (the contact pass) and per sphere and wall
+// at each neighbour-list build were 1.6 % of a 10,000-sphere pour's time (perf).
 class Wall {
  public:
   virtual ~Wall() = default;
   // Contact geometry with a sphere; false when the sphere is farther than `margin` from
   // touching (so the neighbour list can keep near walls with margin = skin).
-  virtual bool touch(const Vec3 &centre, PetscReal radius, PetscReal margin,
-                     WallContact *c) const = 0;
+  bool touch(const Vec3 &centre, PetscReal radius, PetscReal margin, WallContact *c) const {
+    if (!plane_) return touch_shape(centre, radius, margin, c);
+    // A half-space: spheres on the side of the normal touch it when closer than their radius.
+    const PetscReal s = (centre - origin_).dot(plane_normal_);
+    if (s >= radius + margin) return false;
+    *c = {plane_normal_, radius - s, centre - s * plane_normal_};
+    return true;
+  }
   // Velocity of the wall surface at `point` (translation, plus spin for a cylinder).
-  virtual Vec3 velocity_at(const Vec3 &point) const { return velocity_; }
+  Vec3 velocity_at(const Vec3 &point) const { return spins_ ? surface_velocity(point) : velocity_; }
   // Moves the wall by its prescribed velocity over dt.
   void advance(PetscReal dt) { origin_ += dt * velocity_; }
   // A restarted run puts the wall back where the checkpoint found it.
@@ -61,10 +71,24 @@ class Wall {
  protected:
   Wall(std::string name, int material, const Vec3 &origin, const Vec3 &velocity)
       : name_(std::move(name)), material_(material), origin_(origin), velocity_(velocity) {}
+  // A plane wall: the spheres' side is along the unit `normal`.
+  void set_plane(const Vec3 &normal) { plane_ = true, plane_normal_ = normal; }
+  // A wall whose surface moves other than by its translation (set: surface_velocity is called).
+  void set_spinning() { spins_ = true; }
+  // The shapes other than planes.
+  virtual bool touch_shape(const Vec3 &centre, PetscReal radius, PetscReal margin,
+                           WallContact *c) const {
+    return false;
+  }
+  virtual Vec3 surface_velocity(const Vec3 &point) const { return velocity_; }
   std::string name_;
   int material_;
   Vec3 origin_;
   Vec3 velocity_;
+
+ private:
+  bool plane_ = false, spins_ = false;
+  Vec3 plane_normal_ = Vec3::UnitZ();
 };
 
 std::unique_ptr<Wall> make_plane_wall(std::string name, int material, const Vec3 &point,
