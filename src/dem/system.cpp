@@ -484,12 +484,19 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscReal DemSystem::kinetic_energy() const {
+DemSystem::BodySums DemSystem::body_sums() const {
   const Bodies &b = particles_.bodies();
+  // Local accumulators and raw columns: sums kept in an array whose address escapes (to a
+  // reduction) go through memory every body, a chain of store-to-load latencies.
+  const PetscReal *mass = b.mass.data();
+  const Vec3 *v = b.velocity.data(), *L = b.angular_momentum.data(), *omega = b.angular_velocity.data();
   PetscReal e = 0.0;
-  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i)
-    e += 0.5 * b.mass[i] * b.velocity[i].squaredNorm() + 0.5 * b.angular_momentum[i].dot(b.angular_velocity[i]);
-  return e;
+  Vec3 p = Vec3::Zero();
+  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) {
+    e += 0.5 * mass[i] * v[i].squaredNorm() + 0.5 * L[i].dot(omega[i]);
+    p += mass[i] * v[i];
+  }
+  return {e, p};
 }
 
 }  // namespace talus::dem

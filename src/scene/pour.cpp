@@ -209,11 +209,10 @@ class PourScene final : public Scene {
   PetscErrorCode series_values(std::vector<PetscReal> *values) override {
     PetscFunctionBeginUser;
     const auto &s = dem_.contact_stats();
-    const auto &b = dem_.particles().bodies();
-    PetscReal sum[7] = {(PetscReal)dem_.particles().owned_bodies(), dem_.kinetic_energy(),
-                        (PetscReal)s.sphere_contacts, (PetscReal)s.wall_contacts, 0, 0, 0};
-    for (PetscInt i = 0; i < dem_.particles().owned_bodies(); ++i)
-      for (int d = 0; d < 3; ++d) sum[4 + d] += b.mass[i] * b.velocity[i][d];
+    const dem::DemSystem::BodySums bodies = dem_.body_sums();
+    PetscReal sum[7] = {(PetscReal)dem_.particles().owned_bodies(), bodies.kinetic_energy,
+                        (PetscReal)s.sphere_contacts, (PetscReal)s.wall_contacts,
+                        bodies.momentum.x(), bodies.momentum.y(), bodies.momentum.z()};
     PetscReal overlap = s.max_overlap;
     // Both reductions in flight at once: one wait per step.
     MPI_Request requests[2];

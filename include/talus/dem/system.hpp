@@ -130,8 +130,14 @@ class DemSystem {
 
   const ContactStats &contact_stats() const { return stats_; }
   const NeighborList &neighbors() const { return neighbors_; }
-  // Translational + rotational kinetic energy of owned bodies (this rank only).
-  PetscReal kinetic_energy() const;
+  // Translational + rotational kinetic energy and the momentum of owned bodies (this rank
+  // only), in one pass over them.
+  struct BodySums {
+    PetscReal kinetic_energy;  // J
+    Vec3 momentum;             // kg m/s
+  };
+  BodySums body_sums() const;
+  PetscReal kinetic_energy() const { return body_sums().kinetic_energy; }
 
  private:
   PetscErrorCode refresh_neighbors();
