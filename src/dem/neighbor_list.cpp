@@ -43,16 +43,16 @@ void NeighborList::save_history(const ParticleStore &store) {
   saved_pairs_.clear();
   saved_walls_.clear();
   for (std::size_t k = 0; k < first.size(); ++k) {
-    if (!has_history(pair_history[k])) continue;
+    if (!has_history(pair_history.get(k))) continue;
     SphereKey a = reference_keys_[first[k]], b = reference_keys_[second[k]];
     const bool reversed = b < a;
     if (reversed) std::swap(a, b);
-    saved_pairs_.add(a, b, oriented(pair_history[k], reversed));
+    saved_pairs_.add(a, b, oriented(pair_history.get(k), reversed));
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
-    if (has_history(wall_history[k]))
+    if (has_history(wall_history.get(k)))
       saved_walls_.add(reference_keys_[wall_sphere[k]], static_cast<SphereKey>(wall_index[k]),
-                       wall_history[k]);
+                       wall_history.get(k));
   for (const HistoryRecord &r : imported_) {
     if (r.b & kWallKey)
       saved_walls_.add(r.a, r.b & ~kWallKey, r.h);
@@ -97,16 +97,16 @@ void NeighborList::pack_history(std::span<const std::int64_t> ids, std::vector<P
   // Group the touching contacts by owning body id once, then emit them in the order of `ids`.
   std::vector<std::pair<std::int64_t, HistoryRecord>> all;
   for (std::size_t k = 0; k < first.size(); ++k) {
-    if (!has_history(pair_history[k])) continue;
+    if (!has_history(pair_history.get(k))) continue;
     SphereKey a = reference_keys_[first[k]], b = reference_keys_[second[k]];
     const bool reversed = b < a;
     if (reversed) std::swap(a, b);
-    all.push_back({body_of(a), {a, b, oriented(pair_history[k], reversed)}});
+    all.push_back({body_of(a), {a, b, oriented(pair_history.get(k), reversed)}});
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
-    if (has_history(wall_history[k])) {
+    if (has_history(wall_history.get(k))) {
       const SphereKey a = reference_keys_[wall_sphere[k]];
-      all.push_back({body_of(a), {a, kWallKey | SphereKey(wall_index[k]), wall_history[k]}});
+      all.push_back({body_of(a), {a, kWallKey | SphereKey(wall_index[k]), wall_history.get(k)}});
     }
   for (const HistoryRecord &r : imported_) all.push_back({body_of(r.a), r});
   std::stable_sort(all.begin(), all.end(),
@@ -129,10 +129,10 @@ void NeighborList::erase_history(std::span<const std::int64_t> ids) {
   auto leaving = [&](SphereKey a) { return std::binary_search(gone.begin(), gone.end(), body_of(a)); };
   for (std::size_t k = 0; k < first.size(); ++k) {
     const SphereKey a = std::min(reference_keys_[first[k]], reference_keys_[second[k]]);
-    if (leaving(a)) pair_history[k] = ContactHistory{};
+    if (leaving(a)) pair_history.set(k, ContactHistory{});
   }
   for (std::size_t k = 0; k < wall_sphere.size(); ++k)
-    if (leaving(reference_keys_[wall_sphere[k]])) wall_history[k] = ContactHistory{};
+    if (leaving(reference_keys_[wall_sphere[k]])) wall_history.set(k, ContactHistory{});
   std::erase_if(imported_, [&](const HistoryRecord &r) { return leaving(r.a); });
 }
 
@@ -287,6 +287,7 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
     }
   }
   pair_constants.resize(first.size());
+  pair_history.reset(first.size());
   for (std::size_t k = 0; k < first.size(); ++k) {
     const PetscInt i = first[k], j = second[k], bi = s.body[i], bj = s.body[j];
     const PetscReal ri = s.radius[i], rj = s.radius[j];
@@ -295,16 +296,15 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
     c.effective_mass = (b.flags[bi] & kFrozen)   ? b.mass[bj]
                        : (b.flags[bj] & kFrozen) ? b.mass[bi]
                                                  : b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
-    c.spheres = b.sphere_count[bi] == 1 && b.sphere_count[bj] == 1;
+    if (b.sphere_count[bi] == 1 && b.sphere_count[bj] == 1) pair_history.flags[k] = HistoryColumns::kSpheres;
   }
-  pair_history.assign(first.size(), ContactHistory{});
   reference_keys_.resize(n);
   for (PetscInt i = 0; i < n; ++i) reference_keys_[i] = sphere_key(b.id[s.body[i]], s.local[i]);
   for (std::size_t k = 0; k < first.size() && !saved_pairs_.empty(); ++k) {
     SphereKey lo = reference_keys_[first[k]], hi = reference_keys_[second[k]];
     const bool reversed = hi < lo;
     if (reversed) std::swap(lo, hi);
-    if (const ContactHistory *h = saved_pairs_.find(lo, hi)) pair_history[k] = oriented(*h, reversed);
+    if (const ContactHistory *h = saved_pairs_.find(lo, hi)) pair_history.set(k, oriented(*h, reversed));
   }
 
   wall_sphere.clear();
@@ -318,11 +318,11 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
         wall_index.push_back(static_cast<std::int32_t>(w));
       }
   }
-  wall_history.assign(wall_sphere.size(), ContactHistory{});
+  wall_history.reset(wall_sphere.size());
   for (std::size_t k = 0; k < wall_sphere.size() && !saved_walls_.empty(); ++k) {
     const ContactHistory *h =
         saved_walls_.find(reference_keys_[wall_sphere[k]], static_cast<SphereKey>(wall_index[k]));
-    if (h) wall_history[k] = *h;
+    if (h) wall_history.set(k, *h);
   }
 
   reference_positions_.assign(s.position.begin(), s.position.end());

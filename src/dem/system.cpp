@@ -144,10 +144,10 @@ std::size_t DemSystem::gather_pairs(std::size_t begin, std::size_t end, bool rol
   for (std::size_t k = begin; k < end; ++k) {
     const PetscInt i = nl.first[k], j = nl.second[k];
     if (!columns.pair(k, i, j, &c)) {
-      nl.pair_history[k] = ContactHistory{};
+      nl.pair_history.clear(k);
       continue;
     }
-    batch_entry(n++, c, materials_.pair(columns.material[i], columns.material[j]), nl.pair_history[k],
+    batch_entry(n++, c, materials_.pair(columns.material[i], columns.material[j]), nl.pair_history.get(k),
                 static_cast<PetscInt>(k), columns.radius[i], columns.radius[j], rolling);
   }
   return n;
@@ -162,10 +162,10 @@ std::size_t DemSystem::gather_walls(std::size_t begin, std::size_t end, bool rol
     const PetscInt i = nl.wall_sphere[k];
     const Wall &w = *walls_[nl.wall_index[k]];
     if (!columns.wall(w, i, &c)) {
-      nl.wall_history[k] = ContactHistory{};
+      nl.wall_history.clear(k);
       continue;
     }
-    batch_entry(n++, c, materials_.pair(columns.material[i], w.material()), nl.wall_history[k],
+    batch_entry(n++, c, materials_.pair(columns.material[i], w.material()), nl.wall_history.get(k),
                 static_cast<PetscInt>(k), columns.radius[i], 0.0, rolling);
   }
   return n;
@@ -177,12 +177,12 @@ void DemSystem::apply_contacts(std::size_t n, bool walls, bool rolling, PetscRea
   cohesion_->compute(batch_);
   rolling_->compute(batch_, dt);
   const ContactColumns columns(particles_, neighbors_);
-  ContactHistory *kept = walls ? neighbors_.wall_history.data() : neighbors_.pair_history.data();
+  NeighborList::HistoryColumns &kept = walls ? neighbors_.wall_history : neighbors_.pair_history;
   (walls ? stats_.wall_contacts : stats_.sphere_contacts) += static_cast<PetscInt>(n);
   for (std::size_t c = 0; c < n; ++c) {
     columns.apply(geometry_[c], batch_.force[c], batch_.normal_force[c],
                   rolling ? &batch_.torque_i[c] : nullptr, rolling ? &batch_.torque_j[c] : nullptr, &stats_);
-    kept[candidate_[c]] = batch_.history[c];
+    kept.set(candidate_[c], batch_.history[c]);
   }
 }
 

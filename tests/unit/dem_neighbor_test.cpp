@@ -108,13 +108,13 @@ TEST(DemNeighbor, StaleAfterHalfSkinAndHistoryFollowsBodies) {
   store.spheres().position[2].x() -= 0.051;
   // Mark the history of pair (11, 12), then remove body 10: indices shift, history must follow.
   for (std::size_t k = 0; k < nl.first.size(); ++k)
-    if (std::min(nl.first[k], nl.second[k]) == 1) nl.pair_history[k].tangential = Vec3(1, 2, 3);
+    if (std::min(nl.first[k], nl.second[k]) == 1) nl.pair_history.tangential[k] = Vec3(1, 2, 3);
   const PetscInt gone[] = {0};
   ASSERT_EQ(store.remove_bodies(gone), 0);
   EXPECT_TRUE(nl.stale(store, walls));
   ASSERT_EQ(nl.build(store, walls, 0.1), 0);
   ASSERT_EQ(nl.first.size(), 1u);
-  EXPECT_EQ(nl.pair_history[0].tangential, Vec3(1, 2, 3));
+  EXPECT_EQ(nl.pair_history.tangential[0], Vec3(1, 2, 3));
 }
 
 // A store without spheres (a fluid-only coupled box) has skin 0; its list stays fresh until a
@@ -163,8 +163,8 @@ TEST(DemNeighbor, HistoryTravelsAsRecordsOfTheLowerIdBody) {
   ASSERT_EQ(nl.build(store, walls, 0.1), 0);
   ASSERT_EQ(nl.first.size(), 1u);
   ASSERT_EQ(nl.wall_sphere.size(), 2u);
-  nl.pair_history[0].tangential = Vec3(1, 2, 3);
-  for (auto &h : nl.wall_history) h.rolling = Vec3(0, 0, 7);
+  nl.pair_history.tangential[0] = Vec3(1, 2, 3);
+  for (Vec3 &r : nl.wall_history.rolling) r = Vec3(0, 0, 7);
   talus::dem::ContactHistoryAttachment attachment(nl);
   std::vector<PetscInt> counts;
   std::vector<std::byte> bytes;
@@ -177,8 +177,8 @@ TEST(DemNeighbor, HistoryTravelsAsRecordsOfTheLowerIdBody) {
   talus::dem::ContactHistoryAttachment receiver(other);
   ASSERT_EQ(receiver.unpack(bytes), 0);
   ASSERT_EQ(other.build(store, walls, 0.1), 0);
-  EXPECT_EQ(other.pair_history[0].tangential, Vec3(1, 2, 3));
-  for (const auto &h : other.wall_history) EXPECT_EQ(h.rolling, Vec3(0, 0, 7));
+  EXPECT_EQ(other.pair_history.tangential[0], Vec3(1, 2, 3));
+  for (const Vec3 &r : other.wall_history.rolling) EXPECT_EQ(r, Vec3(0, 0, 7));
   ASSERT_EQ(attachment.erase(ids), 0);
   counts.clear();
   bytes.clear();

@@ -51,7 +51,7 @@ struct ContactGeometry {
 // anything, so through the vectors every store would reload every column's data pointer.
 struct ContactColumns {
   ContactColumns(ParticleStore &store, const NeighborList &neighbors)
-      : pair_constants(neighbors.pair_constants.data()),
+      : pair_constants(neighbors.pair_constants.data()), pair_flags(neighbors.pair_history.flags.data()),
         sphere_position(store.spheres().position.data()), radius(store.spheres().radius.data()),
         body_of(store.spheres().body.data()), material(store.spheres().material.data()),
         body_position(store.bodies().position.data()), velocity(store.bodies().velocity.data()),
@@ -72,7 +72,8 @@ struct ContactColumns {
     const NeighborList::PairConstants &constants = pair_constants[k];
     c->normal = nk;
     c->overlap = gap;
-    c->spheres = constants.spheres;  // ghost bodies have sphere_count 0 (the general case)
+    // ghost bodies have sphere_count 0 (the general case)
+    c->spheres = pair_flags[k] & NeighborList::HistoryColumns::kSpheres;
     if (c->spheres) {
       // Each sphere's centre is its body's centre of mass: with lever arms -arm_i n and
       // arm_j n the velocity of the contact point takes one cross product instead of two
@@ -134,6 +135,7 @@ struct ContactColumns {
   }
 
   const NeighborList::PairConstants *pair_constants;
+  const std::uint8_t *pair_flags;
   const Vec3 *sphere_position;
   const PetscReal *radius;
   const PetscInt *body_of;
@@ -159,35 +161,40 @@ struct ContactPass {
     typename Law::Pair constants{};
     // The law's constants are recomputed only when the material pair changes. Inlined: as a
     // call, its register saves and reloads cost some twenty instructions a contact.
-    auto evaluate = [&](const ContactGeometry &c, const PairProperties &p, ContactHistory *h)
+    auto evaluate = [&](const ContactGeometry &c, const PairProperties &p, Vec3 *tangential)
                         __attribute__((always_inline)) {
       if (&p != last) constants = law.prepare(p), last = &p;
       const ContactOutput out = law.evaluate(
           constants, ContactInput{c.normal, c.overlap, c.velocity, c.effective_radius, c.effective_mass},
-          &h->tangential, dt);
+          tangential, dt);
       columns.apply(c, out.force, out.normal_force, nullptr, nullptr, &stats);
     };
     const PetscInt *first = neighbors.first.data(), *second = neighbors.second.data();
-    ContactHistory *pair_history = neighbors.pair_history.data();
+    // Only the tangential history: the fused pass runs without rolling resistance.
+    NeighborList::HistoryColumns &pairs = neighbors.pair_history, &wall_pairs = neighbors.wall_history;
+    Vec3 *pair_tangential = pairs.tangential.data(), *wall_tangential = wall_pairs.tangential.data();
+    std::uint8_t *pair_flags = pairs.flags.data(), *wall_flags = wall_pairs.flags.data();
     ContactGeometry c;
     const std::size_t npairs = neighbors.first.size();
     for (std::size_t k = 0; k < npairs; ++k) {
       const PetscInt i = first[k], j = second[k];
       if (!columns.pair(k, i, j, &c)) {
-        pair_history[k] = ContactHistory{};
+        pairs.clear(k);
         continue;
       }
-      evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_history[k]);
+      evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_tangential[k]);
+      pair_flags[k] |= NeighborList::HistoryColumns::kLive;
       ++stats.sphere_contacts;
     }
     for (std::size_t k = 0; k < neighbors.wall_sphere.size(); ++k) {
       const PetscInt i = neighbors.wall_sphere[k];
       const Wall &w = *walls[neighbors.wall_index[k]];
       if (!columns.wall(w, i, &c)) {
-        neighbors.wall_history[k] = ContactHistory{};
+        wall_pairs.clear(k);
         continue;
       }
-      evaluate(c, materials.pair(columns.material[i], w.material()), &neighbors.wall_history[k]);
+      evaluate(c, materials.pair(columns.material[i], w.material()), &wall_tangential[k]);
+      wall_flags[k] |= NeighborList::HistoryColumns::kLive;
       ++stats.wall_contacts;
     }
   }

@@ -111,19 +111,49 @@ class NeighborList {
   //   effective_radius R* = r_i r_j / (r_i + r_j)
   //   effective_mass   m* = m_i m_j / (m_i + m_j), or the other body's mass if one is frozen
   //                    (a fixed obstacle; the list holds no pair of two frozen bodies)
-  //   spheres          both bodies are single spheres (see ContactGeometry)
+  // and, in the history's flags, whether both bodies are single spheres (kSpheres, see
+  // ContactGeometry): 16 bytes, not 24 with a bool.
   struct PairConstants {
     PetscReal effective_radius, effective_mass;
-    bool spheres;
+  };
+  // Contact history of the candidates as columns: a law without rolling resistance then reads
+  // and writes 24 bytes per touching candidate instead of 48, and a candidate that stays apart
+  // costs a byte read (its flags) instead of rewriting its zero history every step (the pair
+  // list and its history miss L2 at 10,000 spheres).
+  struct HistoryColumns {
+    static constexpr std::uint8_t kLive = 1;     // the history may be non-zero: clear() writes it
+    static constexpr std::uint8_t kSpheres = 2;  // (sphere pairs) both bodies are single spheres
+    std::vector<Vec3> tangential, rolling;
+    std::vector<std::uint8_t> flags;
+    std::size_t size() const { return flags.size(); }
+    ContactHistory get(std::size_t k) const { return {tangential[k], rolling[k]}; }
+    void set(std::size_t k, const ContactHistory &h) {
+      tangential[k] = h.tangential;
+      rolling[k] = h.rolling;
+      flags[k] |= kLive;
+    }
+    // Zeroes the history of candidate k (its spheres are apart), writing only if it is live.
+    void clear(std::size_t k) {
+      if (!(flags[k] & kLive)) return;
+      tangential[k].setZero();
+      rolling[k].setZero();
+      flags[k] &= ~kLive;
+    }
+    // n candidates with zero history and no flags.
+    void reset(std::size_t n) {
+      tangential.assign(n, Vec3::Zero());
+      rolling.assign(n, Vec3::Zero());
+      flags.assign(n, 0);
+    }
   };
   // Sphere-sphere candidates (sphere indices), their constants and their history.
   std::vector<PetscInt> first, second;
   std::vector<PairConstants> pair_constants;
-  std::vector<ContactHistory> pair_history;
+  HistoryColumns pair_history;
   // Sphere-wall candidates and their history.
   std::vector<PetscInt> wall_sphere;
   std::vector<std::int32_t> wall_index;
-  std::vector<ContactHistory> wall_history;
+  HistoryColumns wall_history;
 
  private:
   void bin_levels(const ParticleStore &store, PetscReal skin);
