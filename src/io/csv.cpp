@@ -2,6 +2,7 @@
 #include "talus/io/csv.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -116,9 +117,18 @@ PetscErrorCode CsvWriter::row(std::span<const PetscReal> values) {
              "CSV row for %s has %zu values but the header has %zu columns", path_.c_str(),
              values.size(), columns_);
   if (file_) {
-    for (std::size_t i = 0; i < values.size(); ++i)
-      std::fprintf(file_, "%s%.17g", i ? "," : "", (double)values[i]);
-    std::fprintf(file_, "\n");
+    // std::to_chars with a precision writes what printf's %.17g does, character for character,
+    // some ten times faster: fprintf was 6 % of the instructions of a 1000-sphere pour, which
+    // writes a row of time_series.csv every step.
+    char line[32 * 64];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (n + 32 > sizeof line) std::fwrite(line, 1, n, file_), n = 0;
+      if (i) line[n++] = ',';
+      n = std::to_chars(line + n, line + sizeof line, (double)values[i], std::chars_format::general, 17).ptr - line;
+    }
+    line[n++] = '\n';
+    std::fwrite(line, 1, n, file_);
     std::fflush(file_);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
