@@ -32,13 +32,16 @@ inline bool isotropic(const Vec3 &I) { return I.x() == I.y() && I.y() == I.z(); 
 // anything, so through the vectors themselves every store would make the compiler reload the
 // data pointer of every column (some ten instructions a body and half-kick).
 struct BodyRows {
-  explicit BodyRows(Bodies &b)
-      : flags(b.flags.data()), mass(b.mass.data()), moments(b.principal_moments.data()),
+  explicit BodyRows(ParticleStore &store) : BodyRows(store, store.bodies()) {}
+  BodyRows(const ParticleStore &store, Bodies &b)
+      : owned(store.owned_bodies()), flags(b.flags.data()), mass(b.mass.data()),
+        inverse_moment(store.inverse_moments()), moments(b.principal_moments.data()),
         force(b.force.data()), torque(b.torque.data()), position(b.position.data()),
         velocity(b.velocity.data()), orientation(b.orientation.data()),
         angular_momentum(b.angular_momentum.data()), angular_velocity(b.angular_velocity.data()) {}
+  PetscInt owned;
   const std::uint8_t *flags;
-  const PetscReal *mass;
+  const PetscReal *mass, *inverse_moment;
   const Vec3 *moments, *force, *torque;
   Vec3 *position, *velocity;
   Quat *orientation;
@@ -87,11 +90,10 @@ void rotate_anisotropic(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
 [[gnu::always_inline]] inline void kick_angular(const BodyRows &b, PetscInt i, PetscReal h) {
   const Vec3 L = b.angular_momentum[i] + h * b.torque[i];
   b.angular_momentum[i] = L;
-  const Vec3 &I = b.moments[i];
   if (b.flags[i] & kIsotropic)
-    b.angular_velocity[i] = L * (1.0 / I.x());
+    b.angular_velocity[i] = L * b.inverse_moment[i];
   else
-    b.angular_velocity[i] = angular_velocity_of(b.orientation[i], L, I);
+    b.angular_velocity[i] = angular_velocity_of(b.orientation[i], L, b.moments[i]);
 }
 
 }  // namespace
@@ -130,31 +132,70 @@ namespace {
   b.angular_velocity[i] = angular_velocity_of(b.orientation[i], b.angular_momentum[i], I);
 }
 
-}  // namespace
+// MotionSums accumulated in locals: sums in a struct whose address escapes would go through
+// memory every body, a chain of store-to-load latencies.
+struct MotionAccumulator {
+  PetscReal v2 = 0.0, e = 0.0;
+  Vec3 p = Vec3::Zero();
+  [[gnu::always_inline]] void add(PetscReal m, const Vec3 &v, const Vec3 &L, const Vec3 &omega) {
+    const PetscReal s = v.squaredNorm();
+    v2 = std::max(v2, s);
+    e += 0.5 * m * s + 0.5 * L.dot(omega);
+    p += m * v;
+  }
+  MotionSums sums() const { return {v2, e, p}; }
+};
 
-void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity) {
-  const BodyRows b(bodies);
+// The kick of the owned bodies that are not frozen, each followed by after(i).
+template <class After>
+[[gnu::always_inline]] inline void kick_each(ParticleStore &store, PetscReal h,
+                                             const Vec3 &gravity, After &&after) {
+  const BodyRows b(store);
   const Vec3 g = gravity;  // a copy: the stores may alias the caller's vector
-  for (PetscInt i = 0; i < owned; ++i)
+  for (PetscInt i = 0; i < b.owned; ++i) {
     if (!(b.flags[i] & kFrozen)) kick_body(b, i, h, g);
+    after(b, i);
+  }
 }
 
-void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h) {
-  const BodyRows b(bodies);
-  for (PetscInt i = 0; i < owned; ++i)
+}  // namespace
+
+void kick(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
+  kick_each(store, h, gravity, [](const BodyRows &, PetscInt) {});
+}
+
+MotionSums kick_sums(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
+  MotionAccumulator sum;
+  kick_each(store, h, gravity, [&](const BodyRows &b, PetscInt i) {
+    sum.add(b.mass[i], b.velocity[i], b.angular_momentum[i], b.angular_velocity[i]);
+  });
+  return sum.sums();
+}
+
+MotionSums motion_sums(const Bodies &b, PetscInt owned) {
+  const PetscReal *mass = b.mass.data();
+  const Vec3 *v = b.velocity.data(), *L = b.angular_momentum.data(), *omega = b.angular_velocity.data();
+  MotionAccumulator sum;
+  for (PetscInt i = 0; i < owned; ++i) sum.add(mass[i], v[i], L[i], omega[i]);
+  return sum.sums();
+}
+
+void kick_rotation(ParticleStore &store, PetscReal h) {
+  const BodyRows b(store);
+  for (PetscInt i = 0; i < b.owned; ++i)
     if (!(b.flags[i] & kFrozen)) kick_angular(b, i, h);
 }
 
-void drift(Bodies &bodies, PetscInt owned, PetscReal dt) {
-  const BodyRows b(bodies);
-  for (PetscInt i = 0; i < owned; ++i)
+void drift(ParticleStore &store, PetscReal dt) {
+  const BodyRows b(store);
+  for (PetscInt i = 0; i < b.owned; ++i)
     if (!(b.flags[i] & kFrozen)) drift_body(b, i, dt);
 }
 
-void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity, PetscReal dt) {
-  const BodyRows b(bodies);
+void kick_drift(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt) {
+  const BodyRows b(store);
   const Vec3 g = gravity;
-  for (PetscInt i = 0; i < owned; ++i) {
+  for (PetscInt i = 0; i < b.owned; ++i) {
     if (b.flags[i] & kFrozen) continue;
     kick_body(b, i, h, g);
     drift_body(b, i, dt);
@@ -164,14 +205,14 @@ void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity
 PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
                            const Vec3 *reference) {
   Bodies &bodies = store.bodies();
-  const BodyRows b(bodies);
+  const BodyRows b(store);
   const Vec3 g = gravity;
   Vec3 *force = bodies.force.data(), *torque = bodies.torque.data();
   const PetscInt *first = bodies.first_sphere.data();
   const std::int32_t *count = bodies.sphere_count.data();
   Vec3 *sphere = store.spheres().position.data();
   PetscReal moved2 = 0.0;
-  for (PetscInt i = 0; i < store.owned_bodies(); ++i) {
+  for (PetscInt i = 0; i < b.owned; ++i) {
     if (!(b.flags[i] & kFrozen)) {
       kick_body(b, i, h, g);
       drift_body(b, i, dt);

@@ -37,6 +37,10 @@ void ParticleStore::append_spheres_of(PetscInt b) {
   const Eigen::Matrix3d R = bodies_.orientation[b].toRotationMatrix();
   bodies_.first_sphere[b] = static_cast<PetscInt>(spheres_.size());
   bodies_.sphere_count[b] = static_cast<std::int32_t>(t.sphere_count());
+  inverse_mass_.resize(b + 1);
+  inverse_moment_.resize(b + 1);
+  inverse_mass_[b] = 1.0 / bodies_.mass[b];
+  inverse_moment_[b] = (bodies_.flags[b] & kIsotropic) ? 1.0 / bodies_.principal_moments[b].x() : 0.0;
   for (std::size_t k = 0; k < t.sphere_count(); ++k) {
     spheres_.body.push_back(b);
     spheres_.local.push_back(static_cast<std::int32_t>(k));

@@ -217,12 +217,7 @@ PetscErrorCode DemSystem::compute_forces(PetscReal dt) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscReal DemSystem::max_speed() const {
-  const Bodies &b = particles_.bodies();
-  PetscReal v2 = 0.0;
-  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) v2 = std::max(v2, b.velocity[i].squaredNorm());
-  return std::sqrt(v2);
-}
+PetscReal DemSystem::max_speed() const { return std::sqrt(body_sums().max_speed2); }
 
 PetscReal DemSystem::max_wall_speed() const {
   PetscReal speed = 0.0;
@@ -396,20 +391,17 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
     PetscCall(compute_forces(0.0));
     if (after_forces_) PetscCall(after_forces_());
   }
-  Bodies &b = particles_.bodies();
-  // Half-kick: plain velocity Verlet, or the coupling's translational kick plus the torque's.
-  // Migration may change which bodies this rank owns between the two.
-  auto half_kick = [&]() -> PetscErrorCode {
+  // The coupling's half-kick: its translational kick plus the torque's. (Plain velocity Verlet
+  // fuses its half-kicks with the drift and with the sums.) Migration may change which bodies
+  // this rank owns between the two.
+  auto coupled_half_kick = [&]() -> PetscErrorCode {
     PetscFunctionBeginUser;
-    if (!velocity_kick_) {
-      kick(b, particles_.owned_bodies(), 0.5 * dt, gravity_);
-      PetscFunctionReturn(PETSC_SUCCESS);
-    }
-    kick_rotation(b, particles_.owned_bodies(), 0.5 * dt);
+    kick_rotation(particles_, 0.5 * dt);
     PetscCall(velocity_kick_(0.5 * dt));
     PetscFunctionReturn(PETSC_SUCCESS);
   };
   const PetscReal vmax = max_speed();  // the step limit uses the speeds the step starts with
+  motion_valid_ = false;
   // Parallel runs: how far the drift may still go before some list is stale (walls' motion
   // included), reduced with the step limit. The margin is taken before the drift; the drift
   // bound reads the kicked velocities and angular momenta, which the drift leaves unchanged, so
@@ -422,8 +414,8 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscReal moved2 = 0.0;
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
   if (velocity_kick_) {
-    PetscCall(half_kick());
-    drift(b, particles_.owned_bodies(), dt);
+    PetscCall(coupled_half_kick());
+    drift(particles_, dt);
   } else if (one_sweep) {
     // Ghost spheres (none without exchange hooks, but a store may hold some) keep the scan.
     const Vec3 *reference = particles_.total_spheres() == particles_.owned_spheres()
@@ -433,7 +425,7 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
     owned_forces_zeroed_ = true;
     if (!reference) moved2 = -1.0;  // stale() decides
   } else {
-    kick_drift(b, particles_.owned_bodies(), 0.5 * dt, gravity_, dt);
+    kick_drift(particles_, 0.5 * dt, gravity_, dt);
   }
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   if (after_drift_ && room > -PETSC_MAX_REAL) room -= drift_bound(particles_, dt) + max_wall_speed() * dt;
@@ -479,24 +471,21 @@ PetscErrorCode DemSystem::step(PetscReal dt) {
   PetscCall(compute_forces(dt));
   if (after_forces_) PetscCall(after_forces_());
   PetscCall(PetscLogEventBegin(integrate_event_, 0, 0, 0, 0));
-  PetscCall(half_kick());
+  if (velocity_kick_) {
+    PetscCall(coupled_half_kick());
+  } else {
+    // Summed as the bodies are kicked, for the next step's limit and the time series.
+    motion_ = kick_sums(particles_, 0.5 * dt, gravity_);
+    motion_layout_ = particles_.layout_version();
+    motion_valid_ = true;
+  }
   PetscCall(PetscLogEventEnd(integrate_event_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 DemSystem::BodySums DemSystem::body_sums() const {
-  const Bodies &b = particles_.bodies();
-  // Local accumulators and raw columns: sums kept in an array whose address escapes (to a
-  // reduction) go through memory every body, a chain of store-to-load latencies.
-  const PetscReal *mass = b.mass.data();
-  const Vec3 *v = b.velocity.data(), *L = b.angular_momentum.data(), *omega = b.angular_velocity.data();
-  PetscReal e = 0.0;
-  Vec3 p = Vec3::Zero();
-  for (PetscInt i = 0; i < particles_.owned_bodies(); ++i) {
-    e += 0.5 * mass[i] * v[i].squaredNorm() + 0.5 * L[i].dot(omega[i]);
-    p += mass[i] * v[i];
-  }
-  return {e, p};
+  if (motion_valid_ && motion_layout_ == particles_.layout_version()) return motion_;
+  return motion_sums(particles_.bodies(), particles_.owned_bodies());
 }
 
 }  // namespace talus::dem

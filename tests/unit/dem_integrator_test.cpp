@@ -73,9 +73,9 @@ TEST(DemIntegrator, FreeFlightUnderGravityIsExact) {
   const Vec3 g(0, 0, -9.81);
   const double dt = 1e-3;
   for (int s = 0; s < 1000; ++s) {
-    kick(store.bodies(), 1, 0.5 * dt, g);
-    drift(store.bodies(), 1, dt);
-    kick(store.bodies(), 1, 0.5 * dt, g);
+    kick(store, 0.5 * dt, g);
+    drift(store, dt);
+    kick(store, 0.5 * dt, g);
   }
   EXPECT_NEAR(store.bodies().position[0].z(), 2.0 - 0.5 * 9.81, 1e-10);
   EXPECT_NEAR(store.bodies().velocity[0].z(), 2.0 - 9.81, 1e-10);

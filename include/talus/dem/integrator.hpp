@@ -17,16 +17,29 @@
 
 namespace talus::dem {
 
-// v += h (F/m + g), L += h T for owned bodies that are not frozen; then omega from L.
-void kick(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity);
+// v += h (F/m + g), L += h T for owned bodies that are not frozen; then omega from L. F/m is
+// F times the store's 1/m (ParticleStore::inverse_masses), as is a sphere's L / I.
+void kick(ParticleStore &store, PetscReal h, const Vec3 &gravity);
+// What the velocities at the end of a step give the next step's limit and the time series, over
+// the owned bodies (frozen ones included): the largest squared speed, the translational plus
+// rotational kinetic energy (m v^2 + L . omega) / 2 and the momentum.
+struct MotionSums {
+  PetscReal max_speed2 = 0.0;      // m^2/s^2
+  PetscReal kinetic_energy = 0.0;  // J
+  Vec3 momentum = Vec3::Zero();    // kg m/s
+};
+MotionSums motion_sums(const Bodies &bodies, PetscInt owned);
+// kick fused with motion_sums of the kicked bodies: bit for bit the two calls, in one sweep
+// instead of two (the sweeps for the step limit and the time series were 3 % of a pour).
+MotionSums kick_sums(ParticleStore &store, PetscReal h, const Vec3 &gravity);
 // The rotational part alone, L += h T and omega from L (a coupling kicks the velocity itself).
-void kick_rotation(Bodies &bodies, PetscInt owned, PetscReal h);
+void kick_rotation(ParticleStore &store, PetscReal h);
 // x += dt v and the free-rotor drift of the orientation, for owned bodies that are not frozen.
-void drift(Bodies &bodies, PetscInt owned, PetscReal dt);
+void drift(ParticleStore &store, PetscReal dt);
 // kick(h) then drift(dt) in one pass: bit for bit the same as the two calls (each body's update
 // depends on that body alone), with each body's columns read once instead of twice (the two
 // passes were a fifth of a pour's instructions and half its L1 read misses).
-void kick_drift(Bodies &bodies, PetscInt owned, PetscReal h, const Vec3 &gravity, PetscReal dt);
+void kick_drift(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt);
 // One rank without exchange hooks (DemSystem::step): kick_drift, bit for bit, fused with
 // what follows the drift there, so that the owned bodies are swept once instead of four times:
 // the owned spheres are placed (ParticleStore::update_owned_spheres), the owned bodies' force

@@ -40,6 +40,7 @@
 #include "talus/dem/contact_model.hpp"
 #include "talus/dem/contact_pass.hpp"
 #include "talus/dem/history_attachment.hpp"
+#include "talus/dem/integrator.hpp"
 #include "talus/dem/materials.hpp"
 #include "talus/dem/neighbor_list.hpp"
 #include "talus/dem/particles.hpp"
@@ -130,12 +131,13 @@ class DemSystem {
 
   const ContactStats &contact_stats() const { return stats_; }
   const NeighborList &neighbors() const { return neighbors_; }
-  // Translational + rotational kinetic energy and the momentum of owned bodies (this rank
-  // only), in one pass over them.
-  struct BodySums {
-    PetscReal kinetic_energy;  // J
-    Vec3 momentum;             // kg m/s
-  };
+  // Translational + rotational kinetic energy, momentum and largest speed of the owned bodies
+  // (this rank only). After a plain velocity-Verlet step they are the sums its second half-kick
+  // took (kick_sums), while the store's layout is unchanged (insertion, removal, migration and
+  // restarts change it); else, and after a coupled step (the coupling kicks), one pass over the
+  // bodies. Between steps the velocities of existing bodies change only with the layout: code
+  // that writes them there must change it too (ParticleStore::mark_layout_changed).
+  using BodySums = MotionSums;
   BodySums body_sums() const;
   PetscReal kinetic_energy() const { return body_sums().kinetic_energy; }
 
@@ -183,6 +185,10 @@ class DemSystem {
   std::vector<PetscInt> candidate_;
   ContactStats stats_;
   bool owned_forces_zeroed_ = false;  // by kick_drift_place, for the next contact pass
+  // The cache of body_sums: valid when motion_valid_ and the layout is still motion_layout_.
+  MotionSums motion_;
+  std::uint64_t motion_layout_ = 0;
+  bool motion_valid_ = false;
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   PetscReal skin_fraction_ = 0.5;
   PetscReal contact_fraction_ = 0.2;
