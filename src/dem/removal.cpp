@@ -2,6 +2,7 @@
 // include/talus/dem/removal.hpp). Tests: tests/unit/removal_test.cpp.
 #include "talus/dem/removal.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -114,15 +115,34 @@ PetscErrorCode Removal::step(ParticleStore *store, PetscReal t) {
   // Without outlets the loop below only looks for a lost body: whether there is one follows
   // from the bounding box of the centres and the sum of their coordinates, which a non-finite
   // centre makes non-finite (min and max may skip a NaN; a sum of finite centres overflows only
-  // far outside the domain). No test per body: 19 instructions a body instead of the 27 of
-  // six comparisons each (callgrind, 1000-sphere pour: 0.8 % of all instructions saved).
+  // far outside the domain, in any order). No test per body, and two centres at a time: the
+  // column read as coordinates x y z x y z in three registers of two, whose lanes hold
+  // (x, y), (z, x), (y, z). 7.5 instructions a body, the 19 of one Vec3 at a time before
+  // (Removal::step 3.1 % of the instructions of a 1000-sphere pour; callgrind).
   bool all_inside = outlets_.empty();
   if (all_inside && store->owned_bodies() > 0) {
-    const Vec3 *centre = b.position.data();
-    Vec3 lo = Vec3::Constant(PETSC_MAX_REAL), hi = Vec3::Constant(-PETSC_MAX_REAL), sum = Vec3::Zero();
-    for (PetscInt i = 0; i < store->owned_bodies(); ++i)
-      lo = lo.cwiseMin(centre[i]), hi = hi.cwiseMax(centre[i]), sum += centre[i];
-    all_inside = std::isfinite(sum.sum()) && domain_.contains(lo) && domain_.contains(hi);
+    using Two = Eigen::Array2d;
+    const PetscReal *x = b.position.data()->data();
+    const PetscInt n = 3 * store->owned_bodies(), pairs = n - n % 6;
+    const Two big = Two::Constant(PETSC_MAX_REAL);
+    Two lo0 = big, lo1 = big, lo2 = big, hi0 = -big, hi1 = -big, hi2 = -big;
+    Two sum0 = Two::Zero(), sum1 = sum0, sum2 = sum0;
+    for (PetscInt k = 0; k < pairs; k += 6) {
+      const Two a = Eigen::Map<const Two>(x + k), c = Eigen::Map<const Two>(x + k + 2),
+                e = Eigen::Map<const Two>(x + k + 4);
+      // a.min(lo) rather than lo.min(a): SSE's operand order, no register copies.
+      lo0 = a.min(lo0), lo1 = c.min(lo1), lo2 = e.min(lo2);
+      hi0 = a.max(hi0), hi1 = c.max(hi1), hi2 = e.max(hi2);
+      sum0 += a, sum1 += c, sum2 += e;
+    }
+    Vec3 low(std::min(lo0[0], lo1[1]), std::min(lo0[1], lo2[0]), std::min(lo1[0], lo2[1]));
+    Vec3 high(std::max(hi0[0], hi1[1]), std::max(hi0[1], hi2[0]), std::max(hi1[0], hi2[1]));
+    PetscReal sum = (sum0 + sum1 + sum2).sum();
+    if (pairs < n) {  // an odd count: the last centre
+      const Vec3 &last = b.position[store->owned_bodies() - 1];
+      low = low.cwiseMin(last), high = high.cwiseMax(last), sum += last.sum();
+    }
+    all_inside = std::isfinite(sum) && domain_.contains(low) && domain_.contains(high);
   }
   for (PetscInt i = 0; !all_inside && i < store->owned_bodies(); ++i) {
     const Vec3 &x = b.position[i];

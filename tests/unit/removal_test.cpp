@@ -4,6 +4,7 @@
 // run naming it; the global body count is checked.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "talus/dem/removal.hpp"
@@ -80,6 +81,25 @@ TEST(Removal, BodyLeavingElsewhereIsAnErrorAndCountsAreChecked) {
   EXPECT_EQ(talus::test::quietly([&] { return removal.step(&store, 0.1); }), PETSC_ERR_NOT_CONVERGED);
   EXPECT_EQ(talus::test::quietly([&] { return talus::dem::check_body_count(PETSC_COMM_WORLD, store, 3, 0, 0.1); }),
             PETSC_ERR_PLIB);
+}
+
+// Without outlets Removal::step bounds two centres at a time: a lost body is found in either
+// half of a pair and in the odd last place, outside the domain or with a non-finite centre.
+TEST(Removal, LostBodyIsFoundWhereverItSits) {
+  talus::dem::SizeDistribution sizes;
+  ASSERT_EQ(sizes.set(PETSC_COMM_WORLD, {0.01}, {1.0}), 0);
+  const Vec3 lost[] = {Vec3(0.5, 1.2, 0.5), Vec3(-0.1, 0.5, 0.5), Vec3(0.5, 0.5, std::nan(""))};
+  for (int n = 1; n <= 5; ++n)
+    for (int k = -1; k < n; ++k)
+      for (const Vec3 &x : lost) {
+        talus::dem::Removal removal;
+        ASSERT_EQ(removal.setup(PETSC_COMM_WORLD, sizes, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, "unused"), 0);
+        talus::dem::ParticleStore store;
+        for (int i = 0; i < n; ++i) add(&store, i, 0, 0.01, i == k ? x : Vec3(0.1 + 0.2 * i, 0.5, 0.9 - 0.2 * i));
+        const PetscErrorCode expected = k < 0 ? PETSC_SUCCESS : PETSC_ERR_NOT_CONVERGED;
+        EXPECT_EQ(talus::test::quietly([&] { return removal.step(&store, 0.1); }), expected)
+            << n << " bodies, lost one " << k;
+      }
 }
 
 TEST(Removal, BadOutletBoxes) {
