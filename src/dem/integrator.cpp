@@ -35,13 +35,14 @@ struct BodyRows {
   explicit BodyRows(ParticleStore &store) : BodyRows(store, store.bodies()) {}
   BodyRows(const ParticleStore &store, Bodies &b)
       : owned(store.owned_bodies()), flags(b.flags.data()), mass(b.mass.data()),
-        inverse_moment(store.inverse_moments()), moments(b.principal_moments.data()),
+        inverse_mass(store.inverse_masses()), inverse_moment(store.inverse_moments()),
+        moments(b.principal_moments.data()),
         force(b.force.data()), torque(b.torque.data()), position(b.position.data()),
         velocity(b.velocity.data()), orientation(b.orientation.data()),
         angular_momentum(b.angular_momentum.data()), angular_velocity(b.angular_velocity.data()) {}
   PetscInt owned;
   const std::uint8_t *flags;
-  const PetscReal *mass, *inverse_moment;
+  const PetscReal *mass, *inverse_mass, *inverse_moment;
   const Vec3 *moments, *force, *torque;
   Vec3 *position, *velocity;
   Quat *orientation;
@@ -115,8 +116,8 @@ namespace {
 
 // One body's pieces of the passes below, always inlined so that kick_drift fuses them.
 [[gnu::always_inline]] inline void kick_body(const BodyRows &b, PetscInt i, PetscReal h, const Vec3 &g) {
-  // Exactly h (F/m + g): a coupling kick hook doing the same is bit-identical (tested).
-  b.velocity[i] += h * (b.force[i] / b.mass[i] + g);
+  // Exactly h (F (1/m) + g): a coupling kick hook doing the same is bit-identical (tested).
+  b.velocity[i] += h * (b.force[i] * b.inverse_mass[i] + g);
   kick_angular(b, i, h);
 }
 
@@ -125,7 +126,7 @@ namespace {
   const Vec3 &I = b.moments[i];
   // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
   if (b.flags[i] & kIsotropic) {
-    rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt / I.x());
+    rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt * b.inverse_moment[i]);
     return;
   }
   rotate_anisotropic(&b.orientation[i], b.angular_momentum[i], I, dt);
