@@ -88,10 +88,12 @@ void rotate_anisotropic(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
 }
 
 // Always inlined: called per body in both half-kicks; the call cost as much as the kick.
+// `sphere`: the body is known to be isotropic (kick_drift_place's free single spheres).
+template <bool sphere = false>
 [[gnu::always_inline]] inline void kick_angular(const BodyRows &b, PetscInt i, PetscReal h) {
   const Vec3 L = b.angular_momentum[i] + h * b.torque[i];
   b.angular_momentum[i] = L;
-  if (b.flags[i] & kIsotropic)
+  if (sphere || (b.flags[i] & kIsotropic))
     b.angular_velocity[i] = L * b.inverse_moment[i];
   else
     b.angular_velocity[i] = angular_velocity_of(b.orientation[i], L, b.moments[i]);
@@ -114,18 +116,21 @@ void free_rotation(Quat *q, const Vec3 &L, const Vec3 &I, PetscReal dt) {
 
 namespace {
 
-// One body's pieces of the passes below, always inlined so that kick_drift fuses them.
+// One body's pieces of the passes below, always inlined so that kick_drift fuses them
+// (`sphere` as for kick_angular).
+template <bool sphere = false>
 [[gnu::always_inline]] inline void kick_body(const BodyRows &b, PetscInt i, PetscReal h, const Vec3 &g) {
   // Exactly h (F (1/m) + g): a coupling kick hook doing the same is bit-identical (tested).
   b.velocity[i] += h * (b.force[i] * b.inverse_mass[i] + g);
-  kick_angular(b, i, h);
+  kick_angular<sphere>(b, i, h);
 }
 
+template <bool sphere = false>
 [[gnu::always_inline]] inline void drift_body(const BodyRows &b, PetscInt i, PetscReal dt) {
   b.position[i] += dt * b.velocity[i];
   const Vec3 &I = b.moments[i];
   // A free isotropic body keeps omega = L / I; only other bodies turn it with their frame.
-  if (b.flags[i] & kIsotropic) {
+  if (sphere || (b.flags[i] & kIsotropic)) {
     rotate_isotropic(&b.orientation[i], b.angular_momentum[i], dt * b.inverse_moment[i]);
     return;
   }
@@ -203,6 +208,32 @@ void kick_drift(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscRea
   }
 }
 
+namespace {
+
+// kick_drift_place's body i that is not a free single sphere: frozen, a clump, or a single
+// sphere with anisotropic moments. Not inlined: the loop over a pour's spheres stays small.
+[[gnu::noinline]] void kick_drift_place_other(ParticleStore &store, const BodyRows &b, PetscInt i,
+                                              PetscReal h, const Vec3 &g, PetscReal dt,
+                                              const Vec3 *reference, PetscReal *moved2) {
+  if (!(b.flags[i] & kFrozen)) {
+    kick_body(b, i, h, g);
+    drift_body(b, i, dt);
+  }
+  Bodies &bodies = store.bodies();
+  bodies.force[i].setZero();
+  bodies.torque[i].setZero();
+  const Vec3 *sphere = store.spheres().position.data();
+  const PetscInt s = bodies.first_sphere[i], end = s + bodies.sphere_count[i];
+  if (end - s == 1)  // a single sphere sits at its body's centre
+    store.spheres().position[s] = b.position[i];
+  else
+    store.update_spheres_of(i);
+  if (reference)
+    for (PetscInt k = s; k < end; ++k) *moved2 = std::max(*moved2, (sphere[k] - reference[k]).squaredNorm());
+}
+
+}  // namespace
+
 PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
                            const Vec3 *reference) {
   Bodies &bodies = store.bodies();
@@ -214,22 +245,19 @@ PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravit
   Vec3 *sphere = store.spheres().position.data();
   PetscReal moved2 = 0.0;
   for (PetscInt i = 0; i < b.owned; ++i) {
-    if (!(b.flags[i] & kFrozen)) {
-      kick_body(b, i, h, g);
-      drift_body(b, i, dt);
+    // A free single sphere (a pour's every body): one test of its kind instead of four.
+    if ((b.flags[i] & (kFrozen | kIsotropic)) != kIsotropic || count[i] != 1) {
+      kick_drift_place_other(store, b, i, h, g, dt, reference, &moved2);
+      continue;
     }
+    kick_body<true>(b, i, h, g);
+    drift_body<true>(b, i, dt);
     // The kick consumed them: zeroed here, the contact pass need not sweep the bodies again.
     force[i].setZero();
     torque[i].setZero();
     const PetscInt s = first[i];
-    if (count[i] == 1) {  // a single sphere sits at its body's centre
-      sphere[s] = b.position[i];
-      if (reference) moved2 = std::max(moved2, (sphere[s] - reference[s]).squaredNorm());
-      continue;
-    }
-    store.update_spheres_of(i);
-    if (reference)
-      for (PetscInt k = s; k < s + count[i]; ++k) moved2 = std::max(moved2, (sphere[k] - reference[k]).squaredNorm());
+    sphere[s] = b.position[i];  // at its body's centre
+    if (reference) moved2 = std::max(moved2, (sphere[s] - reference[s]).squaredNorm());
   }
   return moved2;
 }
