@@ -60,10 +60,23 @@ struct ContactColumns {
 
   // Geometry of candidate pair k, spheres (i, j); false when the spheres do not touch.
   [[gnu::always_inline]] bool pair(std::size_t k, PetscInt i, PetscInt j, ContactGeometry *c) const {
-    const Vec3 d = sphere_position[i] - sphere_position[j];
+    Vec3 d;
+    PetscReal dist2;
+    if (!touching(i, j, &d, &dist2)) return false;
+    pair_geometry(k, i, j, d, dist2, c);
+    return true;
+  }
+  // Whether spheres i and j overlap, with their offset d = x_i - x_j and |d|^2.
+  [[gnu::always_inline]] bool touching(PetscInt i, PetscInt j, Vec3 *d, PetscReal *dist2) const {
+    *d = sphere_position[i] - sphere_position[j];
+    const PetscReal reach = radius[i] + radius[j];
+    *dist2 = d->squaredNorm();
+    return !(*dist2 >= reach * reach);
+  }
+  // The geometry of touching pair k from touching()'s d and dist2.
+  [[gnu::always_inline]] void pair_geometry(std::size_t k, PetscInt i, PetscInt j, const Vec3 &d,
+                                            PetscReal dist2, ContactGeometry *c) const {
     const PetscReal ri = radius[i], rj = radius[j], reach = ri + rj;
-    const PetscReal dist2 = d.squaredNorm();
-    if (dist2 >= reach * reach) return false;
     // Divisions are slow: the normal takes one (not three); R* and m* come with the list.
     const PetscReal dist = std::sqrt(dist2), gap = reach - dist;
     const PetscInt bi = body_of[i], bj = body_of[j];
@@ -93,7 +106,6 @@ struct ContactColumns {
     c->effective_mass = constants.effective_mass;
     c->body_i = bi;
     c->body_j = bj;
-    return true;
   }
 
   // Geometry of sphere i against wall w; false when they do not touch.
@@ -148,6 +160,7 @@ struct ContactColumns {
 // Everything the fused pass reads and writes: the store's columns, the candidates with their
 // history, the walls, the material pairs and the statistics.
 struct ContactPass {
+  static constexpr std::size_t kFusedChunk = 256;  // candidates per sweep (10 KB of Touching)
   ContactColumns columns;
   NeighborList &neighbors;
   const std::vector<std::unique_ptr<Wall>> &walls;
@@ -176,15 +189,34 @@ struct ContactPass {
     std::uint8_t *pair_flags = pairs.flags.data(), *wall_flags = wall_pairs.flags.data();
     ContactGeometry c;
     const std::size_t npairs = neighbors.first.size();
-    for (std::size_t k = 0; k < npairs; ++k) {
-      const PetscInt i = first[k], j = second[k];
-      if (!columns.pair(k, i, j, &c)) {
-        pairs.clear(k);
-        continue;
+    // In chunks: a sweep finds the touching candidates without a branch on touching, which
+    // about half of the candidates are, unpredictably (10k pour: 2.4 of 4.35 per sphere); the
+    // contacts found are then evaluated in candidate order, as the batch does.
+    struct Touching {
+      Vec3 d;
+      PetscReal dist2;
+      std::size_t k;
+    };
+    Touching touching[kFusedChunk];
+    for (std::size_t k0 = 0; k0 < npairs; k0 += kFusedChunk) {
+      const std::size_t k1 = std::min(npairs, k0 + kFusedChunk);
+      std::size_t n = 0;
+      for (std::size_t k = k0; k < k1; ++k) {
+        Touching &t = touching[n];
+        const bool touch = columns.touching(first[k], second[k], &t.d, &t.dist2);
+        t.k = k;
+        n += touch;
+        // Rare and so predictable: a contact that has just opened.
+        if (!touch & (pair_flags[k] & NeighborList::HistoryColumns::kLive)) pairs.clear(k);
       }
-      evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_tangential[k]);
-      pair_flags[k] |= NeighborList::HistoryColumns::kLive;
-      ++stats.sphere_contacts;
+      for (std::size_t m = 0; m < n; ++m) {
+        const std::size_t k = touching[m].k;
+        const PetscInt i = first[k], j = second[k];
+        columns.pair_geometry(k, i, j, touching[m].d, touching[m].dist2, &c);
+        evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_tangential[k]);
+        pair_flags[k] |= NeighborList::HistoryColumns::kLive;
+      }
+      stats.sphere_contacts += static_cast<PetscInt>(n);
     }
     for (std::size_t k = 0; k < neighbors.wall_sphere.size(); ++k) {
       const PetscInt i = neighbors.wall_sphere[k];
