@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace talus::dem {
 
@@ -31,20 +32,27 @@ std::int32_t ParticleStore::add_template(BodyTemplate t) {
   return static_cast<std::int32_t>(templates_.size() - 1);
 }
 
+// Called for every owned body at every re-ordering (each neighbour-list build of a sorted
+// run): kept cheap for single spheres.
 void ParticleStore::append_spheres_of(PetscInt b) {
   const BodyTemplate &t = templates_[bodies_.template_index[b]];
   const PetscReal d = bodies_.diameter[b];
-  const Eigen::Matrix3d R = bodies_.orientation[b].toRotationMatrix();
   bodies_.first_sphere[b] = static_cast<PetscInt>(spheres_.size());
   bodies_.sphere_count[b] = static_cast<std::int32_t>(t.sphere_count());
-  inverse_mass_.resize(b + 1);
-  inverse_moment_.resize(b + 1);
+  // Only grown (re-orderings rewrite them in place; entries past the owned bodies are unused).
+  if (inverse_mass_.size() <= static_cast<std::size_t>(b)) inverse_mass_.resize(b + 1), inverse_moment_.resize(b + 1);
   inverse_mass_[b] = 1.0 / bodies_.mass[b];
   inverse_moment_[b] = (bodies_.flags[b] & kIsotropic) ? 1.0 / bodies_.principal_moments[b].x() : 0.0;
+  // A sphere at the centre needs no rotation matrix (R 0 = 0).
+  const bool centred = t.sphere_count() == 1 && t.sphere_offsets[0].isZero(0.0);
+  const Eigen::Matrix3d R = centred ? Eigen::Matrix3d() : bodies_.orientation[b].toRotationMatrix();
   for (std::size_t k = 0; k < t.sphere_count(); ++k) {
     spheres_.body.push_back(b);
     spheres_.local.push_back(static_cast<std::int32_t>(k));
-    spheres_.position.push_back(bodies_.position[b] + d * (R * t.sphere_offsets[k]));
+    if (centred)
+      spheres_.position.push_back(bodies_.position[b]);
+    else
+      spheres_.position.push_back(bodies_.position[b] + d * (R * t.sphere_offsets[k]));
     spheres_.radius.push_back(d * t.sphere_radii[k]);
     spheres_.material.push_back(bodies_.material[b]);
   }
@@ -126,8 +134,10 @@ PetscErrorCode ParticleStore::reorder_bodies(std::span<const PetscInt> order) {
              PETSC_ERR_ARG_SIZ, "A body order of %zu entries for %" PetscInt_FMT " bodies",
              order.size(), owned_bodies_);
   bodies_.for_each_field([&](auto &column) {
-    auto permuted = column;
-    for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = column[order[k]];
+    // Gathered into fresh storage: no copy of the column first.
+    std::remove_reference_t<decltype(column)> permuted;
+    permuted.reserve(column.size());
+    for (const PetscInt k : order) permuted.push_back(column[k]);
     column.swap(permuted);
   });
   rebuild_owned_spheres();
