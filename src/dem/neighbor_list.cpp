@@ -14,9 +14,10 @@ namespace {
 constexpr int kMaxLevels = 8;  // radius ratio up to 2^8 between the largest and smallest
 // The half stencil of the linked cells: the 13 of the 26 neighbour offsets (dx, dy, dz) that
 // come after the cell in (z, y, x) order, listed in that order (which fixes the candidate
-// order, hence the order forces are summed in). A table, not three loops with a skip test:
-// the table removed 2.6 million of the 30.8 million branch mispredictions of the 1000-sphere
-// pour (callgrind), the loops' exits and the skip, taken for every occupied cell.
+// order, hence the order forces are summed in). A table of index offsets into the padded
+// grid, not three loops with a skip test and bounds tests: the table removed 2.6 million of the
+// 30.8 million branch mispredictions of the 1000-sphere pour (callgrind), the loops' exits and
+// the skip, taken for every occupied cell.
 constexpr auto kHalfStencil = [] {
   std::array<std::array<int, 3>, 13> offsets{};
   std::size_t k = 0;
@@ -157,7 +158,7 @@ void CellGrid::build(std::span<const Vec3> points, std::span<const PetscInt> mem
     cell *= std::max(1.01, std::cbrt(total / max_cells));
   }
   for (int d = 0; d < 3; ++d) dims[d] = static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell)) + 1;
-  const std::size_t ncells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
+  const std::size_t ncells = static_cast<std::size_t>((dims[0] + 2) * (dims[1] + 2) * (dims[2] + 2));
   start.assign(ncells + 1, 0);
   cell_of_.resize(m);
   for (std::size_t k = 0; k < m; ++k) {
@@ -197,11 +198,15 @@ void NeighborList::bin_levels(const ParticleStore &store, PetscReal skin) {
     level.max_radius = std::max(level.max_radius, s.radius[i]);
     level.spheres.push_back(i);
   }
-  for (auto &level : levels_)
+  for (auto &level : levels_) {
     level.grid.build(s.position, level.spheres, 2.0 * level.max_radius + skin);
+    level.placed.resize(level.grid.items.size());
+    for (std::size_t a = 0; a < level.placed.size(); ++a)
+      level.placed[a] = {s.position[level.grid.items[a]], s.radius[level.grid.items[a]]};
+  }
 }
 
-inline void NeighborList::consider_pair(const ParticleStore &store, PetscInt i, PetscInt j) {
+[[gnu::always_inline]] inline void NeighborList::admit(const ParticleStore &store, PetscInt i, PetscInt j) {
   const Spheres &s = store.spheres();
   const Bodies &b = store.bodies();
   const PetscInt owned = store.owned_spheres();
@@ -215,12 +220,24 @@ inline void NeighborList::consider_pair(const ParticleStore &store, PetscInt i, 
     if ((i < owned) != (id_i < id_j)) return;
   }
   if ((b.flags[bi] & kFrozen) && (b.flags[bj] & kFrozen)) return;
-  const PetscReal reach = s.radius[i] + s.radius[j] + skin_;
-  if ((s.position[j] - s.position[i]).squaredNorm() >= reach * reach) return;
   // Oriented by body id, not by memory or cell order: each contact is then evaluated with the
   // same operands whatever the rank count or the order of the store (rank-independent forces).
   first.push_back(id_i < id_j ? i : j);
   second.push_back(id_i < id_j ? j : i);
+}
+
+[[gnu::always_inline]] inline void NeighborList::scan(const ParticleStore &store, const Placed &pi, PetscInt i,
+                               const Level &level, PetscInt e0, PetscInt e1) {
+  if (hits_.size() < static_cast<std::size_t>(e1 - e0)) hits_.resize(e1 - e0);
+  const Placed *placed = level.placed.data();
+  PetscInt *hits = hits_.data();
+  std::size_t n = 0;
+  for (PetscInt e = e0; e < e1; ++e) {
+    const PetscReal reach = pi.r + placed[e].r + skin_;
+    hits[n] = e;
+    n += (placed[e].x - pi.x).squaredNorm() < reach * reach;
+  }
+  for (std::size_t k = 0; k < n; ++k) admit(store, i, level.grid.items[hits[k]]);
 }
 
 PetscErrorCode NeighborList::build(const ParticleStore &store,
@@ -246,43 +263,39 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
   second.clear();
   const int nlevels = static_cast<int>(levels_.size());
   for (int li = 0; li < nlevels; ++li) {
-    const CellGrid &g = levels_[li].grid;
+    const Level &level = levels_[li];
+    const CellGrid &g = level.grid;
+    std::array<std::int64_t, kHalfStencil.size()> stencil;
+    for (std::size_t k = 0; k < stencil.size(); ++k)
+      stencil[k] = g.offset(kHalfStencil[k][0], kHalfStencil[k][1], kHalfStencil[k][2]);
     // Same level, cell by cell: pairs within a cell once, and with the 13 cells after it
     // (the half of the 26 neighbours with a positive offset in (z, y, x) order).
     for (std::int64_t iz = 0; iz < g.dims[2]; ++iz)
       for (std::int64_t iy = 0; iy < g.dims[1]; ++iy)
-        for (std::int64_t ix = 0; ix < g.dims[0]; ++ix) {
-          const std::int64_t c = g.index(ix, iy, iz);
+        for (std::int64_t ix = 0, c = g.index(0, iy, iz); ix < g.dims[0]; ++ix, ++c) {
           const PetscInt c0 = g.start[c], c1 = g.start[c + 1];
           if (c0 == c1) continue;
-          for (PetscInt a = c0; a < c1; ++a)
-            for (PetscInt e = a + 1; e < c1; ++e) consider_pair(store, g.items[a], g.items[e]);
-          for (const auto &o : kHalfStencil) {
-            const std::int64_t jx = ix + o[0], jy = iy + o[1], jz = iz + o[2];
-            if (jx < 0 || jx >= g.dims[0] || jy < 0 || jy >= g.dims[1] || jz >= g.dims[2])
-              continue;
-            const std::int64_t cn = g.index(jx, jy, jz);
-            for (PetscInt a = c0; a < c1; ++a)
-              for (PetscInt e = g.start[cn]; e < g.start[cn + 1]; ++e)
-                consider_pair(store, g.items[a], g.items[e]);
+          for (PetscInt a = c0; a < c1; ++a) scan(store, level.placed[a], g.items[a], level, a + 1, c1);
+          for (const std::int64_t o : stencil) {
+            const PetscInt e0 = g.start[c + o], e1 = g.start[c + o + 1];
+            if (e0 == e1) continue;
+            for (PetscInt a = c0; a < c1; ++a) scan(store, level.placed[a], g.items[a], level, e0, e1);
           }
         }
     // Smaller levels: each sphere of this level searches the box it can reach.
     for (int lj = li + 1; lj < nlevels; ++lj) {
-      const Level &level = levels_[lj];
-      if (level.spheres.empty()) continue;
-      const CellGrid &h = level.grid;
-      for (PetscInt i : levels_[li].spheres) {
-        const Vec3 &xi = s.position[i];
-        const PetscReal reach = s.radius[i] + level.max_radius + skin;
+      const Level &smaller = levels_[lj];
+      if (smaller.spheres.empty()) continue;
+      const CellGrid &h = smaller.grid;
+      for (PetscInt i : level.spheres) {
+        const Placed pi{s.position[i], s.radius[i]};
+        const PetscReal reach = pi.r + smaller.max_radius + skin;
         std::int64_t lo[3], hi[3];
-        for (int d = 0; d < 3; ++d) lo[d] = h.coordinate(xi[d] - reach, d), hi[d] = h.coordinate(xi[d] + reach, d);
+        for (int d = 0; d < 3; ++d) lo[d] = h.coordinate(pi.x[d] - reach, d), hi[d] = h.coordinate(pi.x[d] + reach, d);
+        // A row of cells along x is one range of the cell order.
         for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
           for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
-            for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix) {
-              const std::int64_t c = h.index(ix, iy, iz);
-              for (PetscInt e = h.start[c]; e < h.start[c + 1]; ++e) consider_pair(store, i, h.items[e]);
-            }
+            scan(store, pi, i, smaller, h.start[h.index(lo[0], iy, iz)], h.start[h.index(hi[0], iy, iz) + 1]);
       }
     }
   }
@@ -300,8 +313,13 @@ PetscErrorCode NeighborList::build(const ParticleStore &store,
   pair_history.assign(first.size(), ContactHistory{});
   reference_keys_.resize(n);
   for (PetscInt i = 0; i < n; ++i) reference_keys_[i] = sphere_key(b.id[s.body[i]], s.local[i]);
+  // The contact pass right after the build (same positions) clears the history of every pair
+  // that does not touch, so only touching candidates look theirs up (by the pass's own test).
   for (std::size_t k = 0; k < first.size() && !saved_pairs_.empty(); ++k) {
-    SphereKey lo = reference_keys_[first[k]], hi = reference_keys_[second[k]];
+    const PetscInt i = first[k], j = second[k];
+    const PetscReal touch = s.radius[i] + s.radius[j];
+    if ((s.position[i] - s.position[j]).squaredNorm() >= touch * touch) continue;
+    SphereKey lo = reference_keys_[i], hi = reference_keys_[j];
     const bool reversed = hi < lo;
     if (reversed) std::swap(lo, hi);
     if (const ContactHistory *h = saved_pairs_.find(lo, hi)) pair_history[k] = oriented(*h, reversed);

@@ -39,23 +39,28 @@ namespace talus::dem {
 // Spheres (or bodies) sorted by the cells of a dense grid over their bounding box: a counting
 // sort into CSR cell starts. Used for each level of the neighbour list and for the spatial
 // ordering of the particle store (DemSystem).
+// The grid is padded with a layer of empty cells on every side, so a cell's 26 neighbours
+// are at fixed index offsets and the neighbour list's stencil needs no bounds tests.
 struct CellGrid {
   Vec3 origin = Vec3::Zero();
   PetscReal cell = 0.0;
-  std::int64_t dims[3] = {1, 1, 1};
+  std::int64_t dims[3] = {1, 1, 1};  // cells holding the bounding box (padding excluded)
   std::vector<PetscInt> start;  // CSR: the items of cell c are items[start[c], start[c+1])
   std::vector<PetscInt> items;  // member indices, sorted by cell
   // Bins `members` (indices into `points`) with cells of at least `min_cell`, enlarged so
-  // that the grid has at most 2 * members + 64 cells.
+  // that the grid has at most 2 * members + 64 cells (padding excluded).
   void build(std::span<const Vec3> points, std::span<const PetscInt> members, PetscReal min_cell);
   // Cell coordinate along d of a point, clamped to the grid.
   std::int64_t coordinate(PetscReal x, int d) const {
     const auto c = static_cast<std::int64_t>(std::floor((x - origin[d]) / cell));
     return c < 0 ? 0 : (c >= dims[d] ? dims[d] - 1 : c);
   }
+  // Index of cell (ix, iy, iz), each coordinate in [-1, dims] (-1 and dims: the padding).
   std::int64_t index(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
-    return (iz * dims[1] + iy) * dims[0] + ix;
+    return ((iz + 1) * (dims[1] + 2) + iy + 1) * (dims[0] + 2) + ix + 1;
   }
+  // Index offset of the neighbour (dx, dy, dz) of any cell.
+  std::int64_t offset(int dx, int dy, int dz) const { return (dz * (dims[1] + 2) + dy) * (dims[0] + 2) + dx; }
 
  private:
   std::vector<std::int64_t> cell_of_;  // scratch, parallel to members
@@ -136,14 +141,27 @@ class NeighborList {
   std::vector<Vec3> wall_reference_;       // wall origins at the build
   std::uint64_t reference_layout_ = ~std::uint64_t(0);
   // Level grids (reused between builds: no allocation once sizes settle).
+  // A sphere's position and radius, copied in the order of its level's cells, so the distance
+  // test, which rejects most of the pairs the stencil meets, reads contiguous memory.
+  struct Placed {
+    Vec3 x;
+    PetscReal r;
+  };
   struct Level {
     PetscReal max_radius = 0.0;
     std::vector<PetscInt> spheres;  // members of this level
     CellGrid grid;
+    std::vector<Placed> placed;  // parallel to grid.items
   };
-  // Appends the pair (i, j) if it is a candidate: different bodies, the ownership rule, not
-  // both frozen, closer than r_i + r_j + skin.
-  void consider_pair(const ParticleStore &store, PetscInt i, PetscInt j);
+  // Appends the candidates among the spheres [e0, e1) of `level` (in its cell order) for
+  // sphere i, placed at pi: closer than r_i + r_j + skin, then different bodies, the ownership
+  // rule, not both frozen. The distance test rejects most of the pairs the stencil meets, in
+  // no predictable pattern, so it gathers the spheres within reach without a branch (in hits_)
+  // and the other tests (admit) run on those only.
+  void scan(const ParticleStore &store, const Placed &pi, PetscInt i, const Level &level,
+            PetscInt e0, PetscInt e1);
+  void admit(const ParticleStore &store, PetscInt i, PetscInt j);
+  std::vector<PetscInt> hits_;
   std::vector<Level> levels_;
   std::vector<std::int32_t> level_of_;
   // History carried over a rebuild, found by its pair of keys: the records grouped by a hash
