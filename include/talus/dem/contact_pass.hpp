@@ -206,8 +206,9 @@ struct ContactPass {
         const bool touch = columns.touching(first[k], second[k], &t.d, &t.dist2);
         t.k = k;
         n += touch;
-        // Rare and so predictable: a contact that has just opened.
-        if (!touch & (pair_flags[k] & NeighborList::HistoryColumns::kLive)) pairs.clear(k);
+        // Rare and so predictable: a contact that has just opened. `&` of two bools, not `&&`:
+        // a branch on `touch` alone would be mispredicted about every other candidate.
+        if (!touch & ((pair_flags[k] & NeighborList::HistoryColumns::kLive) != 0)) pairs.clear(k);
       }
       for (std::size_t m = 0; m < n; ++m) {
         const std::size_t k = touching[m].k;
