@@ -206,9 +206,11 @@ struct ContactPass {
         const bool touch = columns.touching(first[k], second[k], &t.d, &t.dist2);
         t.k = k;
         n += touch;
-        // Rare and so predictable: a contact that has just opened. `&` of two bools, not `&&`:
-        // a branch on `touch` alone would be mispredicted about every other candidate.
-        if (!touch & ((pair_flags[k] & NeighborList::HistoryColumns::kLive) != 0)) pairs.clear(k);
+        // Rare and so predictable: a contact that has just opened. `&` of the bool and the flag
+        // bit (kLive is bit 0), not `&&`: a branch on `touch` alone would be mispredicted about
+        // every other candidate. Not `(... & kLive) != 0` either: with it, GCC 12's code ran the
+        // 10,000-sphere pour 7 % slower (CPU 13.8 against 12.9 s, A/B).
+        if (!touch & (pair_flags[k] & NeighborList::HistoryColumns::kLive)) pairs.clear(k);
       }
       for (std::size_t m = 0; m < n; ++m) {
         const std::size_t k = touching[m].k;
