@@ -242,10 +242,14 @@ TEST(DemSystem, SortingBodiesInMemoryLeavesTheMotionUnchanged) {
 }
 
 // Without rolling resistance and cohesion the contact pass is the law's fused loop
-// (include/talus/dem/contact_pass.hpp); with a cohesion model it goes through the batch. Both
-// use the same per-contact pieces in the same order, so a cohesion of zero strength leaves
-// the motion bit for bit the same: spheres and square clumps (lever arms, torques) with
-// friction and damping in an open box, for both contact laws, over 3000 steps.
+// (include/talus/dem/contact_pass.hpp), which evaluates the law in SIMD packets; with a
+// cohesion model it goes through the batch, one contact at a time. Both use the same
+// per-contact pieces in the same order, and the packets the same operations as the doubles,
+// so a cohesion of zero strength leaves the motion bit for bit the same: spheres and square
+// clumps (lever arms, torques) of two materials (the lanes of a packet hold different pairs'
+// constants; the last packet of a block is partial) with friction and damping in an open box
+// (impacts slide, the settled bodies stick), for both contact laws, with 2-wide (SSE2) and,
+// where the CPU has them, 4-wide (AVX2) packets, over 3000 steps.
 TEST(DemSystem, FusedContactPassMatchesBatch) {
   struct State {
     std::vector<Vec3> x, v, w;
@@ -254,7 +258,12 @@ TEST(DemSystem, FusedContactPassMatchesBatch) {
     DemSystem dem;
     ASSERT_EQ(setup_system(&dem, with(kSoftGlass, {"-dem_contact_model " + law, "-dem_restitution 0.5",
                                                    "-dem_friction 0.5", "-dem_cohesion_model " + cohesion,
-                                                   "-dem_cohesion_energy_density 0"})), 0);
+                                                   "-dem_cohesion_energy_density 0",
+                                                   "-dem_materials particle,wall,steel",
+                                                   "-dem_material_steel_E 3e8", "-dem_material_steel_nu 0.3",
+                                                   "-dem_material_steel_rho 7800",
+                                                   "-dem_pair_particle_steel_restitution 0.8",
+                                                   "-dem_pair_particle_steel_friction 0.3"})), 0);
     add_open_box(&dem, 0.05);
     const std::int32_t block = dem.particles().add_template(square_block());
     std::mt19937 rng(3);
@@ -263,8 +272,9 @@ TEST(DemSystem, FusedContactPassMatchesBatch) {
       NewBody nb;
       nb.id = i;
       nb.template_index = i % 6 == 0 ? block : 0;
+      nb.material = i % 3 == 1 ? 2 : 0;
       nb.diameter = nb.template_index == block ? 0.016 : 0.008;
-      nb.density = 2500;
+      nb.density = nb.material == 2 ? 7800 : 2500;
       nb.position = Vec3(0.01 + 0.01 * (i % 4), 0.01 + 0.01 * ((i / 4) % 4), 0.008 + 0.01 * (i / 16));
       nb.velocity = Vec3(u(rng), u(rng), u(rng));
       nb.angular_velocity = 50 * Vec3(u(rng), u(rng), u(rng));
@@ -284,16 +294,22 @@ TEST(DemSystem, FusedContactPassMatchesBatch) {
       out->w[b.id[i]] = b.angular_velocity[i];
     }
   };
-  for (const std::string law : {"hertz_mindlin", "linear_spring_dashpot"}) {
-    State fused, batch;
-    run(law, "none", &fused);
-    run(law, "linear", &batch);
-    for (int i = 0; i < 48; ++i) {
-      EXPECT_EQ(fused.x[i], batch.x[i]) << law << " body " << i;
-      EXPECT_EQ(fused.v[i], batch.v[i]) << law << " body " << i;
-      EXPECT_EQ(fused.w[i], batch.w[i]) << law << " body " << i;
+  const lanes::Packets native = lanes::packets();
+  for (const lanes::Packets packets : {lanes::Packets::kSse2, native}) {
+    lanes::packets() = packets;
+    for (const std::string law : {"hertz_mindlin", "linear_spring_dashpot"}) {
+      State fused, batch;
+      run(law, "none", &fused);
+      run(law, "linear", &batch);
+      const int width = packets == lanes::Packets::kAvx2 ? 4 : 2;
+      for (int i = 0; i < 48; ++i) {
+        EXPECT_EQ(fused.x[i], batch.x[i]) << law << " width " << width << " body " << i;
+        EXPECT_EQ(fused.v[i], batch.v[i]) << law << " width " << width << " body " << i;
+        EXPECT_EQ(fused.w[i], batch.w[i]) << law << " width " << width << " body " << i;
+      }
     }
   }
+  lanes::packets() = native;
 }
 
 TEST(DemSystem, StepAboveContactTimeIsRefusedWithTheOverride) {

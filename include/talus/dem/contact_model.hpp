@@ -27,6 +27,7 @@
 #include "talus/core/petsc_compat.hpp"
 #include "talus/core/registry.hpp"
 #include "talus/dem/body_template.hpp"
+#include "talus/dem/lanes.hpp"
 #include "talus/dem/materials.hpp"
 
 namespace talus::dem {
@@ -68,16 +69,19 @@ struct ContactBatch {
 };
 
 // One contact as a contact law sees it (the inputs of a batch entry) and what the law returns
-// for it (the outputs besides the history); see ContactLaw in contact_pass.hpp.
+// for it (the outputs besides the history), in number type T: a double, or a packet of
+// contacts in SIMD lanes (lanes.hpp); see ContactLaw in contact_pass.hpp.
+template <class T>
 struct ContactInput {
-  const Vec3 &normal;
-  PetscReal overlap;
-  const Vec3 &velocity;
-  PetscReal effective_radius, effective_mass;
+  lanes::Vector3<T> normal;
+  T overlap;
+  lanes::Vector3<T> velocity;
+  T effective_radius, effective_mass;
 };
+template <class T>
 struct ContactOutput {
-  Vec3 force;
-  PetscReal normal_force, normal_stiffness;
+  lanes::Vector3<T> force;
+  T normal_force, normal_stiffness;
 };
 
 // A contact's springs (N/m) and dashpots (N s/m), normal and tangential (ContactModel::linearised).
@@ -158,27 +162,35 @@ const CohesionModelRegistry &cohesion_models();
 // the slip reverses: a bed with e = 0.05, mu = 0.6 then never came to rest (rms speed 5.4 mm/s;
 // PourCheck.DampedFrictionalBedComesToRest). The independent RK4 reference of the impact checks
 // (tests/verification/impact_reference.hpp) states the same rule.
-// Always inlined: it runs once per contact per step inside the models' loops, and a call
-// there costs a tenth of the contact law.
-[[gnu::always_inline]] inline Vec3 tangential_spring_force(Vec3 *displacement, const Vec3 &normal,
-                                    const Vec3 &tangential_velocity, PetscReal stiffness,
-                                    PetscReal damping, PetscReal friction, PetscReal normal_force,
-                                    PetscReal dt) {
+// Written on number type T (lanes.hpp): the two branches are selects. Always inlined: it runs
+// once per contact per step inside the models' loops, and a call there costs a tenth of the
+// contact law.
+TALUS_LANES_BEGIN
+template <class T>
+[[gnu::always_inline]] inline lanes::Vector3<T> tangential_spring_force(
+    lanes::Vector3<T> *displacement, const lanes::Vector3<T> &normal,
+    const lanes::Vector3<T> &tangential_velocity, T stiffness, T damping, T friction, T normal_force,
+    PetscReal dt) {
+  using lanes::select;
+  const T one = lanes::broadcast<T>(1.0);
   // The contact plane turns with the bodies: project the stored displacement onto the current
   // plane and keep its length, so rotation alone neither creates nor destroys spring energy.
-  Vec3 xi = *displacement - normal * normal.dot(*displacement);
-  const PetscReal before2 = displacement->squaredNorm(), after2 = xi.squaredNorm();
-  if (after2 > 0) xi *= std::sqrt(before2 / after2);
+  lanes::Vector3<T> xi = *displacement - normal * normal.dot(*displacement);
+  const T before2 = displacement->squared_norm(), after2 = xi.squared_norm();
+  const auto projected = after2 > 0.0;
+  xi = select(projected, xi * lanes::sqrt(before2 / select(projected, after2, one)), xi);
   xi += tangential_velocity * dt;
-  const PetscReal limit = friction * normal_force;
-  const PetscReal spring2 = stiffness * stiffness * xi.squaredNorm();
-  if (spring2 > limit * limit) {  // sliding (spring2 > 0 here)
-    xi *= limit / std::sqrt(spring2);
-    *displacement = xi;
-    return -stiffness * xi;
-  }
-  *displacement = xi;
-  return -stiffness * xi - damping * tangential_velocity;
+  const T limit = friction * normal_force;
+  const T spring2 = stiffness * stiffness * xi.squared_norm();
+  const auto sliding = spring2 > limit * limit;  // spring2 > 0 there
+  const lanes::Vector3<T> slid = xi * (limit / lanes::sqrt(select(sliding, spring2, one)));
+  *displacement = select(sliding, slid, xi);
+  return select(sliding, -stiffness * slid, -stiffness * xi - damping * tangential_velocity);
 }
+TALUS_LANES_END
+
+// Between the store's Eigen vectors and the laws' (the same three doubles).
+inline lanes::Vector3<PetscReal> law_vector(const Vec3 &v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 eigen_vector(const lanes::Vector3<PetscReal> &v) { return {v.x, v.y, v.z}; }
 
 }  // namespace talus::dem

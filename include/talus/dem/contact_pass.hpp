@@ -7,28 +7,41 @@
 // benchmark and most scenes) the law is the only stage, and the fused pass does all three in one
 // loop over the candidates, keeping each contact in registers instead of writing some twenty
 // columns of the batch and reading them back (callgrind, small pour: 22 % fewer instructions
-// in the contact pass). Both passes use the same inline pieces below (geometry, law,
-// application) in the same candidate order, so their forces are bit-identical;
-// tests/unit/dem_system_test.cpp checks it (FusedContactPassMatchesBatch).
+// in the contact pass). The fused pass evaluates the law of sphere pairs in SIMD packets
+// (ContactLanes: the law's square roots and divisions cost per packet about what one costs per
+// contact; 10k pour 13 % less CPU time). Both passes use the same inline pieces below
+// (geometry, law, application) in the same candidate order, and the packets the operations of
+// the doubles, so their forces are bit-identical; tests/unit/dem_system_test.cpp checks it
+// (FusedContactPassMatchesBatch).
 //
-// Contact laws provide the per-contact evaluation once, as
-//   struct Pair;                                           // constants of a material pair
-//   Pair prepare(const PairProperties &p) const;
-//   ContactOutput evaluate(const Pair &, const ContactInput &, Vec3 *tangential, PetscReal dt) const;
-// and derive from ContactLaw<Law>, which makes both the batched compute() and fused_pass().
+// Contact laws provide the per-contact evaluation once, on number type T (a double, or a
+// packet of contacts in SIMD lanes: lanes.hpp), as
+//   template <class T> struct Pair;                     // constants of a material pair, with
+//                                                       // fields(): std::tie of its T members
+//   Pair<PetscReal> prepare(const PairProperties &p) const;
+//   template <class T> ContactOutput<T> evaluate(const Pair<T> &, const ContactInput<T> &,
+//                                                lanes::Vector3<T> *tangential, PetscReal dt) const;
+// and derive from ContactLaw<Law>, which makes both the batched compute() (T = double) and
+// fused_pass() (sphere pairs in packets, walls with T = double).
 #pragma once
 #include <petscsys.h>
 
 #include <algorithm>
+#include <array>
 #include <memory>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "talus/dem/contact_model.hpp"
+#include "talus/dem/lanes.hpp"
 #include "talus/dem/neighbor_list.hpp"
 #include "talus/dem/particles.hpp"
 #include "talus/dem/walls.hpp"
 
 namespace talus::dem {
+
+TALUS_LANES_BEGIN  // packets in ContactLanes and the laws
 
 // What the last force evaluation found.
 struct ContactStats {
@@ -157,6 +170,105 @@ struct ContactColumns {
   Vec3 *force, *torque;
 };
 
+// f(a_i, b_i) for the members of two std::tie tuples of the same length (Pair::fields()).
+template <class F, class... A, class... B>
+[[gnu::always_inline]] inline void zip_fields(std::tuple<A &...> a, std::tuple<B &...> b, F f) {
+  static_assert(sizeof...(A) == sizeof...(B));
+  [&]<std::size_t... I>(std::index_sequence<I...>) __attribute__((always_inline)) {
+    (f(std::get<I>(a), std::get<I>(b)), ...);
+  }(std::index_sequence_for<A...>{});
+}
+
+// The law of one contact in doubles, with the store's Eigen vectors: the batch and the walls.
+template <class Law>
+[[gnu::always_inline]] inline ContactOutput<PetscReal> evaluate_contact(
+    const Law &law, const typename Law::template Pair<PetscReal> &constants, const Vec3 &normal,
+    PetscReal overlap, const Vec3 &velocity, PetscReal effective_radius, PetscReal effective_mass,
+    Vec3 *tangential, PetscReal dt) {
+  lanes::Vector3<PetscReal> xi = law_vector(*tangential);
+  const ContactOutput<PetscReal> out = law.evaluate(
+      constants,
+      ContactInput<PetscReal>{law_vector(normal), overlap, law_vector(velocity), effective_radius,
+                              effective_mass},
+      &xi, dt);
+  *tangential = eigen_vector(xi);
+  return out;
+}
+
+// Touching sphere pairs of the fused pass as columns (structure of arrays), one contact per
+// lane, for the law's packets: the inputs of ContactInput, the tangential history (in and
+// out), the pair's constants and the outputs. 64 lanes: with the sweep's Touching and the
+// ContactGeometry of each lane the pass stays within a 32 KB L1 cache.
+template <class Law>
+struct ContactLanes {
+  static constexpr std::size_t kSize = 64;
+  using Column = std::array<PetscReal, kSize>;
+  alignas(32) Column normal[3], velocity[3], tangential[3], force[3];
+  alignas(32) Column overlap, effective_radius, effective_mass, normal_force;
+  alignas(32) typename Law::template Pair<Column> constants;
+
+  [[gnu::always_inline]] void set(std::size_t l, const ContactGeometry &c, const Vec3 &xi,
+                                  typename Law::template Pair<PetscReal> &pair) {
+    for (int a = 0; a < 3; ++a)
+      normal[a][l] = c.normal[a], velocity[a][l] = c.velocity[a], tangential[a][l] = xi[a];
+    overlap[l] = c.overlap;
+    effective_radius[l] = c.effective_radius;
+    effective_mass[l] = c.effective_mass;
+    zip_fields(constants.fields(), pair.fields(), [l](Column &to, PetscReal from) { to[l] = from; });
+  }
+  static Vec3 vector(const Column (&c)[3], std::size_t l) { return {c[0][l], c[1][l], c[2][l]}; }
+
+  // The law on lanes [0, n): in packets of 4 with AVX2, else of 2 (SSE2, baseline x86-64).
+  // Lanes past n up to the packet's end copy lane n - 1, so they compute nothing undefined.
+  void evaluate(const Law &law, std::size_t n, PetscReal dt) {
+    for (std::size_t l = n; l % 4 != 0; ++l) {
+      for (Column *c : {&normal[0], &normal[1], &normal[2], &velocity[0], &velocity[1],
+                        &velocity[2], &tangential[0], &tangential[1], &tangential[2], &overlap,
+                        &effective_radius, &effective_mass})
+        (*c)[l] = (*c)[n - 1];
+      zip_fields(constants.fields(), constants.fields(),
+                 [l, n](Column &to, const Column &from) { to[l] = from[n - 1]; });
+    }
+#if defined(__x86_64__)
+    if (lanes::packets() == lanes::Packets::kAvx2) return evaluate_avx2(law, n, dt);
+#endif
+    evaluate_packets<lanes::Packet2>(law, n, dt);
+  }
+
+ private:
+  // No FMA with target("avx2") (GCC keeps it a separate feature): a * b + c rounds twice, as
+  // in the scalar code, and the packets' results stay bit for bit the doubles'.
+#if defined(__x86_64__)
+  [[gnu::target("avx2")]] void evaluate_avx2(const Law &law, std::size_t n, PetscReal dt) {
+    evaluate_packets<lanes::Packet4>(law, n, dt);
+  }
+#endif
+  template <class P>
+  [[gnu::always_inline]] void evaluate_packets(const Law &law, std::size_t n, PetscReal dt) {
+    using lanes::load, lanes::store;
+    for (std::size_t l = 0; l < n; l += lanes::kWidth<P>) {
+      auto vector = [l](const Column(&c)[3]) __attribute__((always_inline)) {
+        return lanes::Vector3<P>{load<P>(&c[0][l]), load<P>(&c[1][l]), load<P>(&c[2][l])};
+      };
+      typename Law::template Pair<P> pair;
+      zip_fields(pair.fields(), constants.fields(),
+                 [l](P &to, const Column &from) __attribute__((always_inline)) {
+                   to = load<P>(&from[l]);
+                 });
+      lanes::Vector3<P> xi = vector(tangential);
+      const ContactOutput<P> out = law.evaluate(
+          pair,
+          ContactInput<P>{vector(normal), load<P>(&overlap[l]), vector(velocity),
+                          load<P>(&effective_radius[l]), load<P>(&effective_mass[l])},
+          &xi, dt);
+      store(out.force.x, &force[0][l]), store(out.force.y, &force[1][l]);
+      store(out.force.z, &force[2][l]);
+      store(xi.x, &tangential[0][l]), store(xi.y, &tangential[1][l]), store(xi.z, &tangential[2][l]);
+      store(out.normal_force, &normal_force[l]);
+    }
+  }
+};
+
 // Everything the fused pass reads and writes: the store's columns, the candidates with their
 // history, the walls, the material pairs and the statistics.
 struct ContactPass {
@@ -171,33 +283,31 @@ struct ContactPass {
   template <class Law>
   void run(const Law &law, PetscReal dt) {
     const PairProperties *last = nullptr;
-    typename Law::Pair constants{};
-    // The law's constants are recomputed only when the material pair changes. Inlined: as a
-    // call, its register saves and reloads cost some twenty instructions a contact.
-    auto evaluate = [&](const ContactGeometry &c, const PairProperties &p, Vec3 *tangential)
-                        __attribute__((always_inline)) {
+    typename Law::template Pair<PetscReal> constants{};
+    // The law's constants are recomputed only when the material pair changes.
+    auto pair_constants = [&](const PairProperties &p) __attribute__((always_inline)) -> auto & {
       if (&p != last) constants = law.prepare(p), last = &p;
-      const ContactOutput out = law.evaluate(
-          constants, ContactInput{c.normal, c.overlap, c.velocity, c.effective_radius, c.effective_mass},
-          tangential, dt);
-      columns.apply(c, out.force, out.normal_force, nullptr, nullptr, &stats);
+      return constants;
     };
     const PetscInt *first = neighbors.first.data(), *second = neighbors.second.data();
     // Only the tangential history: the fused pass runs without rolling resistance.
     NeighborList::HistoryColumns &pairs = neighbors.pair_history, &wall_pairs = neighbors.wall_history;
     Vec3 *pair_tangential = pairs.tangential.data(), *wall_tangential = wall_pairs.tangential.data();
     std::uint8_t *pair_flags = pairs.flags.data(), *wall_flags = wall_pairs.flags.data();
-    ContactGeometry c;
     const std::size_t npairs = neighbors.first.size();
     // In chunks: a sweep finds the touching candidates without a branch on touching, which
     // about half of the candidates are, unpredictably (10k pour: 2.4 of 4.35 per sphere); the
-    // contacts found are then evaluated in candidate order, as the batch does.
+    // contacts found then go through the law in SIMD lanes (ContactLanes) and their forces are
+    // applied in candidate order, as the batch does, so the sums are the same.
     struct Touching {
       Vec3 d;
       PetscReal dist2;
       std::size_t k;
     };
     Touching touching[kFusedChunk];
+    using Lanes = ContactLanes<Law>;
+    ContactGeometry geometry[Lanes::kSize];
+    Lanes lanes;
     for (std::size_t k0 = 0; k0 < npairs; k0 += kFusedChunk) {
       const std::size_t k1 = std::min(npairs, k0 + kFusedChunk);
       std::size_t n = 0;
@@ -212,15 +322,27 @@ struct ContactPass {
         // 10,000-sphere pour 7 % slower (CPU 13.8 against 12.9 s, A/B).
         if (!touch & (pair_flags[k] & NeighborList::HistoryColumns::kLive)) pairs.clear(k);
       }
-      for (std::size_t m = 0; m < n; ++m) {
-        const std::size_t k = touching[m].k;
-        const PetscInt i = first[k], j = second[k];
-        columns.pair_geometry(k, i, j, touching[m].d, touching[m].dist2, &c);
-        evaluate(c, materials.pair(columns.material[i], columns.material[j]), &pair_tangential[k]);
-        pair_flags[k] |= NeighborList::HistoryColumns::kLive;
+      for (std::size_t m0 = 0; m0 < n; m0 += Lanes::kSize) {
+        const std::size_t m1 = std::min(n, m0 + Lanes::kSize);
+        for (std::size_t m = m0; m < m1; ++m) {
+          const std::size_t k = touching[m].k;
+          const PetscInt i = first[k], j = second[k];
+          columns.pair_geometry(k, i, j, touching[m].d, touching[m].dist2, &geometry[m - m0]);
+          lanes.set(m - m0, geometry[m - m0], pair_tangential[k],
+                    pair_constants(materials.pair(columns.material[i], columns.material[j])));
+        }
+        lanes.evaluate(law, m1 - m0, dt);
+        for (std::size_t m = m0; m < m1; ++m) {
+          const std::size_t l = m - m0, k = touching[m].k;
+          columns.apply(geometry[l], Lanes::vector(lanes.force, l), lanes.normal_force[l], nullptr,
+                        nullptr, &stats);
+          pair_tangential[k] = Lanes::vector(lanes.tangential, l);
+          pair_flags[k] |= NeighborList::HistoryColumns::kLive;
+        }
       }
       stats.sphere_contacts += static_cast<PetscInt>(n);
     }
+    ContactGeometry c;
     for (std::size_t k = 0; k < neighbors.wall_sphere.size(); ++k) {
       const PetscInt i = neighbors.wall_sphere[k];
       const Wall &w = *walls[neighbors.wall_index[k]];
@@ -228,7 +350,11 @@ struct ContactPass {
         wall_pairs.clear(k);
         continue;
       }
-      evaluate(c, materials.pair(columns.material[i], w.material()), &wall_tangential[k]);
+      const ContactOutput<PetscReal> out =
+          evaluate_contact(law, pair_constants(materials.pair(columns.material[i], w.material())),
+                           c.normal, c.overlap, c.velocity, c.effective_radius, c.effective_mass,
+                           &wall_tangential[k], dt);
+      columns.apply(c, eigen_vector(out.force), out.normal_force, nullptr, nullptr, &stats);
       wall_flags[k] |= NeighborList::HistoryColumns::kLive;
       ++stats.wall_contacts;
     }
@@ -243,13 +369,13 @@ class ContactLaw : public ContactModel {
   void compute(ContactBatch &b, PetscReal dt) const final {
     const Law &law = static_cast<const Law &>(*this);
     const PairProperties *last = nullptr;
-    typename Law::Pair constants{};
+    typename Law::template Pair<PetscReal> constants{};
     for (std::size_t k = 0; k < b.size(); ++k) {
       if (b.pair[k] != last) constants = law.prepare(*b.pair[k]), last = b.pair[k];
-      const ContactOutput out = law.evaluate(
-          constants, ContactInput{b.normal[k], b.overlap[k], b.velocity[k], b.effective_radius[k], b.effective_mass[k]},
-          &b.history[k].tangential, dt);
-      b.force[k] = out.force;
+      const ContactOutput<PetscReal> out =
+          evaluate_contact(law, constants, b.normal[k], b.overlap[k], b.velocity[k],
+                           b.effective_radius[k], b.effective_mass[k], &b.history[k].tangential, dt);
+      b.force[k] = eigen_vector(out.force);
       b.normal_force[k] = out.normal_force;
       b.normal_stiffness[k] = out.normal_stiffness;
     }
@@ -258,5 +384,7 @@ class ContactLaw : public ContactModel {
     pass.run(static_cast<const Law &>(*this), dt);
   }
 };
+
+TALUS_LANES_END
 
 }  // namespace talus::dem

@@ -14,8 +14,13 @@
 // Options: none. Tests: tests/unit/dem_contact_test.cpp (Hertz duration, overlap, force,
 // restitution) and the impact case (Chung & Ooi 2011, Test 4).
 #include <cmath>
+#include <tuple>
 
 #include "talus/dem/contact_pass.hpp"
+
+// The law runs on packets (lanes.hpp), always inlined; GCC reports their ABI at the end of the
+// file, past any pop.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace talus::dem {
 
@@ -32,28 +37,31 @@ class HertzMindlin final : public ContactLaw<HertzMindlin> {
   // Per material pair: 2 E* and 8 G* of eqs. (11, 13), the damping factor 2 sqrt(5/6) beta of
   // eqs. (9, 14) and sqrt(4 G*/E*), with which sqrt(S_t m*) = sqrt(S_n m*) sqrt(4 G*/E*) saves
   // a square root per contact.
+  template <class T>
   struct Pair {
-    PetscReal twice_modulus, eight_shear_modulus, damping, shear_root, friction;
+    T twice_modulus, eight_shear_modulus, damping, shear_root, friction;
+    auto fields() { return std::tie(twice_modulus, eight_shear_modulus, damping, shear_root, friction); }
   };
-  Pair prepare(const PairProperties &p) const {
+  Pair<PetscReal> prepare(const PairProperties &p) const {
     return {2.0 * p.effective_modulus, 8.0 * p.effective_shear_modulus,
             2.0 * std::sqrt(5.0 / 6.0) * beta_of(p.restitution),  // <= 0
             std::sqrt(4.0 * p.effective_shear_modulus / p.effective_modulus), p.friction};
   }
-  [[gnu::always_inline]] ContactOutput evaluate(const Pair &p, const ContactInput &c, Vec3 *tangential,
-                                                PetscReal dt) const {
-    const Vec3 &n = c.normal;
-    const PetscReal d = c.overlap;
-    const PetscReal vn = c.velocity.dot(n);
-    const Vec3 vt = c.velocity - vn * n;
-    const PetscReal root = std::sqrt(c.effective_radius * d);
-    const PetscReal sn = p.twice_modulus * root;
-    const PetscReal st = p.eight_shear_modulus * root;
-    const PetscReal normal_root = std::sqrt(sn * c.effective_mass);
-    const PetscReal fn = 2.0 / 3.0 * sn * d + p.damping * normal_root * vn;
-    const PetscReal ct = -p.damping * normal_root * p.shear_root;
-    const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
-    const Vec3 ft = tangential_spring_force(tangential, n, vt, st, ct, p.friction, fn_repulsive, dt);
+  template <class T>
+  [[gnu::always_inline]] ContactOutput<T> evaluate(const Pair<T> &p, const ContactInput<T> &c,
+                                                   lanes::Vector3<T> *tangential, PetscReal dt) const {
+    const lanes::Vector3<T> &n = c.normal;
+    const T d = c.overlap;
+    const T vn = c.velocity.dot(n);
+    const lanes::Vector3<T> vt = c.velocity - vn * n;
+    const T root = lanes::sqrt(c.effective_radius * d);
+    const T sn = p.twice_modulus * root;
+    const T st = p.eight_shear_modulus * root;
+    const T normal_root = lanes::sqrt(sn * c.effective_mass);
+    const T fn = 2.0 / 3.0 * sn * d + p.damping * normal_root * vn;
+    const T ct = -p.damping * normal_root * p.shear_root;
+    const T fn_repulsive = lanes::select(fn > 0.0, fn, lanes::broadcast<T>(0.0));
+    const lanes::Vector3<T> ft = tangential_spring_force(tangential, n, vt, st, ct, p.friction, fn_repulsive, dt);
     return {fn * n + ft, fn_repulsive, sn};
   }
 
@@ -71,7 +79,7 @@ class HertzMindlin final : public ContactLaw<HertzMindlin> {
   // DemSystem::step_limit).
   LinearisedContact linearised(const PairProperties &pp, PetscReal R, PetscReal m,
                                PetscReal speed) const override {
-    const Pair p = prepare(pp);
+    const Pair<PetscReal> p = prepare(pp);
     const PetscReal d =
         std::pow(15.0 * m * speed * speed / (16.0 * pp.effective_modulus * std::sqrt(R)), 0.4);
     const PetscReal root = std::sqrt(R * d);

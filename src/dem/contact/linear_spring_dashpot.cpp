@@ -17,9 +17,14 @@
 // Tests: tests/unit/dem_contact_test.cpp (restitution and contact time against the damped
 // oscillator solution).
 #include <cmath>
+#include <tuple>
 
 #include "talus/core/options.hpp"
 #include "talus/dem/contact_pass.hpp"
+
+// The law runs on packets (lanes.hpp), always inlined; GCC reports their ABI at the end of the
+// file, past any pop.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace talus::dem {
 
@@ -53,27 +58,30 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot> {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
 
-  // Per material pair: the damping ratio h, k_s/k_n = 1/(2(1+nu)) and its square root.
+  // Per material pair: 2 E* (eq. 9), the damping ratio h, k_s/k_n = 1/(2(1+nu)) and its
+  // square root, and mu.
+  template <class T>
   struct Pair {
-    const PairProperties *properties;
-    PetscReal h, shear_ratio, shear_ratio_root;
+    T twice_modulus, h, shear_ratio, shear_ratio_root, friction;
+    auto fields() { return std::tie(twice_modulus, h, shear_ratio, shear_ratio_root, friction); }
   };
-  Pair prepare(const PairProperties &p) const {
+  Pair<PetscReal> prepare(const PairProperties &p) const {
     const PetscReal s0 = 1.0 / (2.0 * (1.0 + p.mean_poisson_ratio));
-    return {&p, damping_ratio(p), s0, std::sqrt(s0)};
+    return {2.0 * p.effective_modulus, damping_ratio(p), s0, std::sqrt(s0), p.friction};
   }
-  [[gnu::always_inline]] ContactOutput evaluate(const Pair &p, const ContactInput &c, Vec3 *tangential,
-                                                PetscReal dt) const {
-    const Vec3 &n = c.normal;
-    const PetscReal m = c.effective_mass;
-    const PetscReal kn = normal_stiffness(*p.properties, c.effective_radius);
-    const PetscReal cn = 2.0 * p.h * std::sqrt(m * kn);
-    const PetscReal vn = c.velocity.dot(n);
-    const Vec3 vt = c.velocity - vn * n;
-    const PetscReal fn = kn * c.overlap - cn * vn;
-    const PetscReal fn_repulsive = fn > 0 ? fn : 0.0;
-    const Vec3 ft = tangential_spring_force(tangential, n, vt, p.shear_ratio * kn, cn * p.shear_ratio_root,
-                                            p.properties->friction, fn_repulsive, dt);
+  template <class T>
+  [[gnu::always_inline]] ContactOutput<T> evaluate(const Pair<T> &p, const ContactInput<T> &c,
+                                                   lanes::Vector3<T> *tangential, PetscReal dt) const {
+    const lanes::Vector3<T> &n = c.normal;
+    const T m = c.effective_mass;
+    const T kn = normal_stiffness(p.twice_modulus, c.effective_radius);
+    const T cn = 2.0 * p.h * lanes::sqrt(m * kn);
+    const T vn = c.velocity.dot(n);
+    const lanes::Vector3<T> vt = c.velocity - vn * n;
+    const T fn = kn * c.overlap - cn * vn;
+    const T fn_repulsive = lanes::select(fn > 0.0, fn, lanes::broadcast<T>(0.0));
+    const lanes::Vector3<T> ft = tangential_spring_force(tangential, n, vt, p.shear_ratio * kn,
+                                                         cn * p.shear_ratio_root, p.friction, fn_repulsive, dt);
     return {fn * n + ft, fn_repulsive, kn};
   }
 
@@ -81,23 +89,24 @@ class LinearSpringDashpot final : public ContactLaw<LinearSpringDashpot> {
   PetscReal contact_time(const PairProperties &p, PetscReal R, PetscReal m,
                          PetscReal speed) const override {
     const PetscReal h = damping_ratio(p);
-    return M_PI / (std::sqrt(normal_stiffness(p, R) / m) * std::sqrt(1.0 - h * h));
+    return M_PI / (std::sqrt(normal_stiffness(2.0 * p.effective_modulus, R) / m) * std::sqrt(1.0 - h * h));
   }
   // Eqs. (9-11) as they are (independent of the overlap).
   LinearisedContact linearised(const PairProperties &p, PetscReal R, PetscReal m,
                                PetscReal speed) const override {
-    const Pair q = prepare(p);
-    const PetscReal kn = normal_stiffness(p, R), cn = 2.0 * q.h * std::sqrt(m * kn);
+    const Pair<PetscReal> q = prepare(p);
+    const PetscReal kn = normal_stiffness(q.twice_modulus, R), cn = 2.0 * q.h * std::sqrt(m * kn);
     return {kn, cn, q.shear_ratio * kn, cn * q.shear_ratio_root};
   }
   // The linearised spring of eq. (9) is far softer than the material at its contact area.
   bool rayleigh_limited() const override { return false; }
 
  private:
-  PetscReal normal_stiffness(const PairProperties &p, PetscReal R) const {
-    if (given_stiffness_) return kn_;
-    const PetscReal e2 = 2.0 * p.effective_modulus;
-    return std::cbrt(4.0 / 9.0 * R * e2 * e2 * reference_force_);
+  // Eq. (9) from the pair's 2 E*.
+  template <class T>
+  [[gnu::always_inline]] T normal_stiffness(T twice_modulus, T R) const {
+    if (given_stiffness_) return lanes::broadcast<T>(kn_);
+    return lanes::cbrt(4.0 / 9.0 * R * twice_modulus * twice_modulus * reference_force_);
   }
   PetscReal damping_ratio(const PairProperties &p) const {
     if (!from_restitution_) return h_;
