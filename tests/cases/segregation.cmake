@@ -59,7 +59,8 @@ talus_add_case(NAME segregation_sheared_pressure_gradient
                CHECK "SegregationSheared.*"
                LABELS verification TIMEOUT 300)
 # Time-step convergence of the coupled sheared bed (include/talus/coupling/exchange.hpp): the
-# same bed sheared for 0.3 s, profiles over 0.1-0.3 s, at several fluid steps.
+# same bed sheared for 0.3 s, profiles over 0.1-0.3 s sampled every 2 ms (every fluid step of
+# the large-step runs; nearly free), at several fluid steps.
 # segregation_step_*: -coupling_fluid_drag implicit at 1.4e-2 s (the lid's CFL step: 1.0e-2 s
 # granted), 3.5e-3 s and 8.75e-4 s, the last the reference (SegregationTimeStep).
 # segregation_local_step_3.5e-3: -coupling_fluid_drag reaction_local, as the Couette opts run
@@ -75,7 +76,7 @@ function(talus_segregation_step name fluid_drag step)
                       -domain_length 0.024,0.012,0.03 -grid_cells 10,5,20 -segregation_count 700
                       -dem_friction 0.1 -segregation_settle_speed 1e-4 -coupling_buoyancy archimedes
                       -coupling_fluid_drag ${fluid_drag} -t_final 0.3 -dt_max ${step}
-                      -segregation_sample_interval 0.01 -segregation_average_start 0.1
+                      -segregation_sample_interval 0.002 -segregation_average_start 0.1
                       -output_interval 0 -progress_interval 1000
                  LABELS "verification;slow" TIMEOUT 600)
 endfunction()

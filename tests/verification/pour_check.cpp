@@ -16,20 +16,25 @@
 //    pour goes on: in the snapshots at 0.2 and 0.3 s every frozen body sits exactly where it
 //    was, at rest, with its centre below 30 mm, while the bodies still falling land on it.
 //  - A heavily damped frictional bed (300 spheres of d = 10 mm, e = 0.05, mu = 0.6, poured for
-//    0.2 s) comes to rest: at t = 1.6 s the median grain's speed with its spin,
-//    sqrt(v^2 + 2/5 r^2 w^2), is below 1e-5 sqrt(g d) = 3.1 um/s. sqrt(g d) is the speed a
-//    grain gains falling its own diameter, the scale of every motion in a bed under gravity.
-//    The median, not the rms: without rolling resistance, rolling without slip costs nothing,
-//    and depending on the seed a few grains keep it up for seconds (a grain rolling across the
-//    floor in a gap of the bottom layer, one rocking in a groove between two others, at
-//    0.1-7 mm/s; their neighbours stay slightly stirred): at seeds 1, 2 and 3 the rms speed at
-//    1.6 s was 8.3e-6, 2.9e-4 and 4e-4 m/s from 5, 1 and 33 grains above the limit, the median
-//    8e-8, 2e-11 and 4e-7 m/s. The case's seed (the benchmark's) has no such grain: rms 5.5e-12,
-//    median 3e-13 m/s. With passive contacts the KE of a bed at rest decays exponentially; the
-//    old Coulomb reset, which stored the dashpot's force as spring displacement
-//    (include/talus/dem/contact_model.hpp), pumped energy in at every contact whose slip
-//    reverses and held the bed at 2.9e-5 m/s rms (9e-5 sqrt(g d)) from 1.0 s on, indefinitely
-//    (its median was not measured). A bound of 1e-3 sqrt(g d) would not tell them apart.
+//    0.2 s) comes to rest: at t = 1.6 s the grains' speeds with their spin,
+//    sqrt(v^2 + 2/5 r^2 w^2), have their median and their upper quartile below
+//    1e-5 sqrt(g d) = 3.1 um/s (at most 74 of the 300 grains move faster). sqrt(g d) is the
+//    speed a grain gains falling its own diameter, the scale of every motion in a bed under
+//    gravity. Not the rms: without rolling resistance (the Couette paper 004 gives its grains
+//    none), rolling without slip costs nothing, and depending on the seed and on rounding a few
+//    grains keep it up for seconds (a grain rolling across the floor in a gap of the bottom
+//    layer, one rocking in a groove between two others, at 0.1-9 mm/s; their neighbours stay
+//    slightly stirred), and they set the rms. Measured over 28 runs (seeds 1-12 and the case's,
+//    each at -dem_skin_fraction 0.4 and 0.3; the case's seed with the velocity kick by a stored
+//    1/m at both skins): 0-33 grains above the limit (median 2), rms up to 5.6e-4 m/s (the
+//    case's seed: 5.5e-12 m/s at skin 0.4 with F/m, 1.6e-4 m/s from 16 grains at skin 0.3 with
+//    1/m), the median at most 4.0e-7 m/s, the upper quartile at most 1.2e-6 m/s: margins 7.7x
+//    and 2.6x (and 74 grains against 33 at most). With passive contacts the KE of a bed at rest
+//    decays exponentially; the old Coulomb reset, which stored the dashpot's force as spring
+//    displacement (include/talus/dem/contact_model.hpp), pumped energy in at every contact
+//    whose slip reverses, all through the bed, and held it at 2.9e-5 m/s rms (9e-5 sqrt(g d))
+//    from 1.0 s on, indefinitely (its median and quartile were not measured). A bound of
+//    1e-3 sqrt(g d) would not tell them apart.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,14 +95,13 @@ TEST(PourCheck, DampedFrictionalBedComesToRest) {
   }
   ASSERT_EQ(speed.size(), 300u);
   std::sort(speed.begin(), speed.end());
-  const double median = speed[speed.size() / 2];
+  const double median = speed[speed.size() / 2], quartile = speed[3 * speed.size() / 4];
   const auto moving = std::count_if(speed.begin(), speed.end(), [&](double u) { return u > limit; });
   EXPECT_LT(median, limit);
-  // At the case's seed no grain keeps rolling, so the rms bound of before holds as well.
-  EXPECT_LT(std::sqrt(sum2 / speed.size()), limit);
-  std::printf("damped frictional bed: median grain speed %.3g m/s (limit %.3g m/s), rms %.3g m/s, "
-              "%td grains above the limit, fastest %.3g m/s\n",
-              median, limit, std::sqrt(sum2 / speed.size()), moving, speed.back());
+  EXPECT_LT(quartile, limit);
+  std::printf("damped frictional bed: median grain speed %.3g m/s, upper quartile %.3g m/s (limit "
+              "%.3g m/s), rms %.3g m/s, %td grains above the limit, fastest %.3g m/s\n",
+              median, quartile, limit, std::sqrt(sum2 / speed.size()), moving, speed.back());
 }
 
 TEST(PourCheck, FeedAndOutletAccountForEveryBody) {

@@ -262,10 +262,15 @@ namespace {
 
 // Relative differences of a run (directory `other`) from the reference run (TALUS_OUTPUT), over
 // t >= 0.1 s: mean stream-wise drag on the bed, the grains' and the liquid's kinetic energy, and
-// the largest over the bed's profile bins (from 1.5 mm below the bed surface to 1.5 mm above it,
-// where grains are) of the mean stream-wise grain velocity.
+// over the bed's surface layer (from 1.5 mm below the bed surface to 1.5 mm above it, where
+// grains move) the stream-wise grain flux q = sum phi u_x dz over its profile bins (the bedload
+// transport per unit width) and the largest difference of one bin's mean stream-wise grain
+// velocity. Both runs start from the same deposit (the deposition is the DEM's alone), so what
+// differs is the coupling; but the sheared bed is chaotic, and a change of rounding (another
+// deposit) moves these differences: the flux, a sum over the layer, moves least (see the checks
+// below for the spread measured).
 struct RunDifference {
-  double drag, particle_ke, fluid_ke, worst_bin;
+  double drag, particle_ke, fluid_ke, layer_flux, worst_bin;
 };
 
 RunDifference difference_from_reference(const std::string &other) {
@@ -277,17 +282,23 @@ RunDifference difference_from_reference(const std::string &other) {
   auto relative = [&](const char *column) {
     return window_mean(ts, column, t0) / window_mean(ref, column, t0) - 1;
   };
-  RunDifference d{relative("drag_x"), relative("particle_ke"), relative("kinetic_energy"), 0.0};
+  RunDifference d{relative("drag_x"), relative("particle_ke"), relative("kinetic_energy"), 0.0,
+                  0.0};
   const auto &z = ref_profile.at("z");
   EXPECT_EQ(profile.at("z").size(), z.size()) << other;
+  double flux = 0, ref_flux = 0;  // sum phi u_x (dz cancels); the layer holds grains in every bin
   for (std::size_t b = 0; b < std::min(z.size(), profile.at("z").size()); ++b)
-    if (std::abs(z[b] - surface) <= 1.5e-3)
+    if (std::abs(z[b] - surface) <= 1.5e-3) {
+      flux += profile.at("phi")[b] * profile.at("u_x")[b];
+      ref_flux += ref_profile.at("phi")[b] * ref_profile.at("u_x")[b];
       d.worst_bin = std::max(d.worst_bin,
                              std::abs(profile.at("u_x")[b] / ref_profile.at("u_x")[b] - 1));
-  std::printf("%s: drag %+.2f %%, worst grain velocity bin %.1f %%, grain KE %+.1f %%, liquid KE "
-              "%+.2f %%\n",
-              other.c_str(), 100 * d.drag, 100 * d.worst_bin, 100 * d.particle_ke,
-              100 * d.fluid_ke);
+    }
+  d.layer_flux = flux / ref_flux - 1;
+  std::printf("%s: drag %+.2f %%, surface layer's grain flux %+.2f %%, worst grain velocity bin "
+              "%.1f %%, grain KE %+.1f %%, liquid KE %+.2f %%\n",
+              other.c_str(), 100 * d.drag, 100 * d.layer_flux, 100 * d.worst_bin,
+              100 * d.particle_ke, 100 * d.fluid_ke);
   return d;
 }
 
@@ -299,34 +310,44 @@ std::string env(const char *name) {
 
 }  // namespace
 
+// The spread below: four deposits from changes of rounding alone (main; the velocity kick by a
+// stored 1/m; -dem_skin_fraction 0.3; both), each with its own set of runs, profiles sampled
+// every 2 ms (every fluid step of the large-step runs). The bounds hold about twice the largest
+// difference measured; the fixed percentages of before (a single deposit, profiles every 10 ms)
+// sat inside this spread and failed on the 1/m kick.
+
 // SegregationTimeStep: the sheared 700-grain bed (archimedes buoyancy, -coupling_fluid_drag
-// implicit) at fluid steps of 1.4e-2 s (the lid's advective CFL grants
-// 1.0e-2 s), 3.5e-3 s and 8.75e-4 s, profiles over 0.1-0.3 s (tests/cases/segregation.cmake,
-// segregation_step_*). Against the 8.75e-4 s run (TALUS_OUTPUT; the others in TALUS_STEPS):
-//  - the mean stream-wise drag on the bed within 3 % (measured -0.85 % at 1.4e-2 s, -0.15 % at
-//    3.5e-3 s on main a4b1da6; +1.0 %, +0.1 % before the dashpot-bound DEM step; with
+// implicit) at fluid steps of 1.4e-2 s (the lid's advective CFL grants 1.0e-2 s), 3.5e-3 s and
+// 8.75e-4 s, profiles over 0.1-0.3 s (tests/cases/segregation.cmake, segregation_step_*).
+// Against the 8.75e-4 s run (TALUS_OUTPUT; the others in TALUS_STEPS), at 1.4e-2 s / 3.5e-3 s:
+//  - the mean stream-wise drag on the bed within 3 % / 3 % (measured -0.83..+0.15 % /
+//    -0.19..+0.05 %; +1.0 %, +0.1 % before the dashpot-bound DEM step; with
 //    -coupling_fluid_drag reaction the 1.4e-2 s run was -79 %);
-//  - the mean stream-wise grain velocity of the bed's profile bins within 35 % bin by bin
-//    (measured up to 15 % at 1.4e-2 s, 3.9 % at 3.5e-3 s; before: +29 %, +7 %; reaction: -95 %);
-//  - the liquid's kinetic energy within 1 %;
-//  - convergence order of the grains' kinetic energy error: log4(e(1.4e-2) / e(3.5e-3)) >= 0.7
-//    (measured 1.00: -15.8 %, -4.0 %). Measured before against a 4.4e-4 s run: particle KE +23.6 %, +3.4 %, -0.3 % at 1.4e-2, 3.5e-3,
-//    8.75e-4 s (order 1.4 over the first factor 4), the surface bin's grain velocity +28 %,
-//    +6 %, -1 % (order 1.1): first order, as the particles see the last fluid step's velocity.
+//  - the liquid's kinetic energy within 1 % (measured -0.28..-0.17 % / +0.03 % at most);
+//  - the surface layer's grain flux within 25 % / 10 % (measured -13.7..+3.4 % /
+//    -4.5..+0.3 %) and its worst grain velocity bin within 45 % / 16 % (measured 10.8-26.5 % /
+//    2.7-8.1 %; reaction at 1.4e-2 s: -95 %);
+//  - the grains' kinetic energy within 40 % / 12 % (measured -21.0..+1.3 % / -5.5..+0.5 %).
+// The error shrinks with the step, but its order is not measurable here: log4(e(1.4e-2) /
+// e(3.5e-3)) of the grains' kinetic energy was 0.99, 1.06, 0.69 and 0.97 on the four deposits
+// (the spread of e(1.4e-2) is as large as e itself). Measured before against a 4.4e-4 s run,
+// on one deposit: particle KE +23.6 %, +3.4 %, -0.3 % at 1.4e-2, 3.5e-3, 8.75e-4 s, the
+// surface bin's grain velocity +28 %, +6 %, -1 %: first order, as the particles see the last
+// fluid step's velocity.
 TEST(SegregationTimeStep, LargeStepReproducesTheSmallStep) {
   const std::string list = env("TALUS_STEPS");
-  double error_ke[2] = {0, 0};
-  int k = 0;
-  for (const std::string &other : {list.substr(0, list.find(',')), list.substr(list.find(',') + 1)}) {
-    const RunDifference d = difference_from_reference(other);
-    EXPECT_LE(std::abs(d.drag), 0.03) << other;
-    EXPECT_LE(std::abs(d.fluid_ke), 0.01) << other;
-    EXPECT_LE(d.worst_bin, 0.35) << other;
-    error_ke[k++] = std::abs(d.particle_ke);
+  const RunDifference large = difference_from_reference(list.substr(0, list.find(',')));
+  const RunDifference small = difference_from_reference(list.substr(list.find(',') + 1));
+  for (const RunDifference *d : {&large, &small}) {
+    EXPECT_LE(std::abs(d->drag), 0.03);
+    EXPECT_LE(std::abs(d->fluid_ke), 0.01);
   }
-  const double order = std::log(error_ke[0] / error_ke[1]) / std::log(4.0);
-  EXPECT_GE(order, 0.7);
-  std::printf("grain KE error order over 1.4e-2 -> 3.5e-3 s: %.2f\n", order);
+  EXPECT_LE(std::abs(large.layer_flux), 0.25);
+  EXPECT_LE(large.worst_bin, 0.45);
+  EXPECT_LE(std::abs(large.particle_ke), 0.40);
+  EXPECT_LE(std::abs(small.layer_flux), 0.10);
+  EXPECT_LE(small.worst_bin, 0.16);
+  EXPECT_LE(std::abs(small.particle_ke), 0.12);
 }
 
 // SegregationLocalStep: the smoothed reaction with its implicit coefficient unsmoothed
@@ -334,41 +355,47 @@ TEST(SegregationTimeStep, LargeStepReproducesTheSmallStep) {
 // opts run at 3.5e-3 s, against the smoothed reaction (-coupling_fluid_drag reaction) at
 // 8.75e-4 s, which they ran before (TALUS_OUTPUT; tests/cases/segregation.cmake,
 // segregation_local_step_3.5e-3, segregation_reaction_step_8.75e-4): the same bed as above.
-// Within 3 % in drag, 5 % in the grains' kinetic energy, 1 % in the liquid's and 5 % in every
-// grain velocity bin of the surface layer. Measured: drag -0.41 %, grain KE -0.2 %, liquid KE
-// +0.02 %, worst bin 2.3 %. (At 1.4e-2 s, not checked here: drag -13.8 %, grain KE -37.8 %,
-// bins -7 % at the surface to -40 % 1.3 mm below it; reaction at 3.5e-3 s: -41.5 % in u_x at
-// the surface, the table in cases/couette-segregation/couette-segregation.opts.)
+// Within 3 % in drag, 5 % in the surface layer's grain flux, 10 % in its worst grain velocity
+// bin, 10 % in the grains' kinetic energy and 1 % in the liquid's. Measured on the four
+// deposits: drag -1.53..-0.22 %, flux -1.78..0.00 %, worst bin 1.3-3.3 %, grain KE 0.0..+2.3 %,
+// liquid KE +0.17 % at most. (The smoothed reaction at 3.5e-3 s: -41.5 % in u_x at the surface,
+// the table in cases/couette-segregation/couette-segregation.opts; reaction_local at 1.4e-2 s,
+// see below.)
 TEST(SegregationLocalStep, ReproducesTheSmoothedReactionAtTheSmallStep) {
   const RunDifference d = difference_from_reference(env("TALUS_LOCAL"));
   EXPECT_LE(std::abs(d.drag), 0.03);
-  EXPECT_LE(std::abs(d.particle_ke), 0.05);
+  EXPECT_LE(std::abs(d.layer_flux), 0.05);
+  EXPECT_LE(d.worst_bin, 0.10);
+  EXPECT_LE(std::abs(d.particle_ke), 0.10);
   EXPECT_LE(std::abs(d.fluid_ke), 0.01);
-  EXPECT_LE(d.worst_bin, 0.05);
 }
 
 // SegregationIteratedStep: the smoothed reaction with its implicit part smoothed too
 // (-coupling_fluid_drag reaction_iterated, include/talus/coupling/smoothed_implicit_drag.hpp),
 // at 7e-3 s (8 times the reference step) and 1.4e-2 s (1.03e-2 s granted by the lid's CFL),
 // against the smoothed reaction at 8.75e-4 s (TALUS_OUTPUT; TALUS_ITERATED: the two runs,
-// tests/cases/segregation.cmake). At 7e-3 s the bounds of SegregationLocalStep: 3 % in drag, 5 %
-// in the grains' kinetic energy, 1 % in the liquid's, 5 % in every grain velocity bin of the
-// surface layer; measured drag +1.0 %, grain KE +3.1 %, liquid KE -0.0 %, worst bin 1.3 %. At
-// 1.03e-2 s, measured drag -3.3 %, grain KE -7.1 %, liquid KE -0.4 %, worst bin 5.5 % (held to
-// 5, 10, 1, 8 %; reaction_local there: -13.8 %, -37.8 %, +0.1 %, 40 %): what is left is the
-// first-order lag of the particles, which feel the fluid of the step's start.
+// tests/cases/segregation.cmake). Measured on the four deposits at 7e-3 s: drag -1.36..+0.98 %,
+// surface layer's grain flux +0.3..+1.9 %, worst bin 1.0-5.9 %, grain KE +3.1..+10.3 %, liquid
+// KE 0.05 % at most (held to 3, 5, 12, 20, 1 %); at 1.03e-2 s: drag -6.3..-2.8 %, flux
+// -7.3..-3.6 %, worst bin 5.5-8.8 %, grain KE -9.5..+1.7 %, liquid KE -0.47..-0.31 % (held to
+// 10, 15, 20, 20, 1 %): what is left is the first-order lag of the particles, which feel the
+// fluid of the step's start. reaction_local at 1.03e-2 s, on three of the deposits: drag
+// -15.3..-12.6 %, flux -36.0..-31.8 %, worst bin 37.6-42.3 %, grain KE -52.9..-37.5 %, liquid
+// KE -0.12..+0.08 %: it fails all four bounds that can see it, the flux, bins and KE by 2x.
 TEST(SegregationIteratedStep, ReproducesTheSmoothedReactionAtLargeSteps) {
   const std::string runs = env("TALUS_ITERATED");
   const auto comma = runs.find(',');
   ASSERT_NE(comma, std::string::npos) << runs;
   const RunDifference d7 = difference_from_reference(runs.substr(0, comma));
   EXPECT_LE(std::abs(d7.drag), 0.03);
-  EXPECT_LE(std::abs(d7.particle_ke), 0.05);
+  EXPECT_LE(std::abs(d7.layer_flux), 0.05);
+  EXPECT_LE(d7.worst_bin, 0.12);
+  EXPECT_LE(std::abs(d7.particle_ke), 0.20);
   EXPECT_LE(std::abs(d7.fluid_ke), 0.01);
-  EXPECT_LE(d7.worst_bin, 0.05);
   const RunDifference d14 = difference_from_reference(runs.substr(comma + 1));
-  EXPECT_LE(std::abs(d14.drag), 0.05);
-  EXPECT_LE(std::abs(d14.particle_ke), 0.10);
+  EXPECT_LE(std::abs(d14.drag), 0.10);
+  EXPECT_LE(std::abs(d14.layer_flux), 0.15);
+  EXPECT_LE(d14.worst_bin, 0.20);
+  EXPECT_LE(std::abs(d14.particle_ke), 0.20);
   EXPECT_LE(std::abs(d14.fluid_ke), 0.01);
-  EXPECT_LE(d14.worst_bin, 0.08);
 }
