@@ -40,7 +40,11 @@ void ParticleStore::append_spheres_of(PetscInt b) {
   bodies_.first_sphere[b] = static_cast<PetscInt>(spheres_.size());
   bodies_.sphere_count[b] = static_cast<std::int32_t>(t.sphere_count());
   // Only grown (re-orderings rewrite them in place; entries past the owned bodies are unused).
-  if (inverse_moment_.size() <= static_cast<std::size_t>(b)) inverse_moment_.resize(b + 1);
+  if (inverse_mass_.size() <= static_cast<std::size_t>(b)) {
+    inverse_mass_.resize(b + 1);
+    inverse_moment_.resize(b + 1);
+  }
+  inverse_mass_[b] = 1.0 / bodies_.mass[b];
   inverse_moment_[b] = (bodies_.flags[b] & kIsotropic) ? 1.0 / bodies_.principal_moments[b].x() : 0.0;
   // A sphere at the centre needs no rotation matrix (R 0 = 0).
   const bool centred = t.sphere_count() == 1 && t.sphere_offsets[0].isZero(0.0);

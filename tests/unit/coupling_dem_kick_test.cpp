@@ -1,6 +1,6 @@
 // The DEM system's velocity-kick hook (DemSystem::set_velocity_kick), through which the coupling
 // integrates gravity, contact and fluid forces together:
-//  - a hook that does exactly v += h (F/m + g)
+//  - a hook that does exactly v += h (F (1/m) + g), 1/m the store's (inverse_masses),
 //    reproduces plain velocity Verlet bit for bit for spheres colliding with each other and the
 //    walls of a box (the hook sits where the translational half-kicks were, the torque kick is
 //    unchanged, gravity is applied once);
@@ -50,8 +50,9 @@ void bouncing_spheres(dem::DemSystem *system, bool hook) {
   if (hook)
     system->set_velocity_kick([system](PetscReal h) -> PetscErrorCode {
       auto &b = system->particles().bodies();
+      const PetscReal *inverse_mass = system->particles().inverse_masses();
       for (PetscInt i = 0; i < system->particles().owned_bodies(); ++i)
-        b.velocity[i] += h * (b.force[i] / b.mass[i] + system->gravity());
+        b.velocity[i] += h * (b.force[i] * inverse_mass[i] + system->gravity());
       return PETSC_SUCCESS;
     });
 }

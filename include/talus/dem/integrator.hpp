@@ -17,8 +17,8 @@
 
 namespace talus::dem {
 
-// v += h (F/m + g), L += h T for owned bodies that are not frozen; then omega from L (a
-// sphere's L / I as L times the store's 1/I, ParticleStore::inverse_moments).
+// v += h (F/m + g), L += h T for owned bodies that are not frozen; then omega from L. F/m is
+// F times the store's 1/m (ParticleStore::inverse_masses), as is a sphere's L / I.
 void kick(ParticleStore &store, PetscReal h, const Vec3 &gravity);
 // What the velocities at the end of a step give the next step's limit and the time series, over
 // the owned bodies (frozen ones included): the largest squared speed, the translational plus

@@ -210,11 +210,10 @@ class ParticleStore {
   Spheres &spheres() { return spheres_; }
   const Spheres &spheres() const { return spheres_; }
 
-  // Per owned body, derived from its row like its spheres (and like them not migrated): for an
-  // isotropic body, 1/I of its equal principal moments (0 for the others): omega = L (1/I), the
-  // same product as before, the reciprocal taken once per body, not per kick. The velocity kick
-  // keeps F / m: a stored 1/m rounds differently, and the sheared Couette bed's statistics
-  // (check.segregation_iterated_step) moved past their bounds with it.
+  // Per owned body, derived from its row like its spheres (and like them not migrated): 1/m and,
+  // for an isotropic body, 1/I of its equal principal moments (0 for the others). The kicks
+  // multiply by them: the divisions were half of a kick's time (perf, 10,000-sphere pour).
+  const PetscReal *inverse_masses() const { return inverse_mass_.data(); }
   const PetscReal *inverse_moments() const { return inverse_moment_.data(); }
 
   // Sets force and torque of every body (owned and ghost) from index `from` on to zero.
@@ -228,12 +227,12 @@ class ParticleStore {
 
  private:
   void rebuild_owned_spheres();  // after removal: regenerates owned spheres from bodies
-  void append_spheres_of(PetscInt body);  // and the inverse moment
+  void append_spheres_of(PetscInt body);  // and the inverse mass and moment
 
   std::vector<BodyTemplate> templates_;
   Bodies bodies_;
   Spheres spheres_;
-  std::vector<PetscReal> inverse_moment_;  // of the owned bodies
+  std::vector<PetscReal> inverse_mass_, inverse_moment_;  // of the owned bodies
   PetscInt owned_bodies_ = 0;
   PetscInt owned_spheres_ = 0;
   std::uint64_t layout_version_ = 0;
