@@ -31,6 +31,8 @@ struct MotionSums {
 MotionSums motion_sums(const Bodies &bodies, PetscInt owned);
 // kick fused with motion_sums of the kicked bodies: bit for bit the two calls, in one sweep
 // instead of two (the sweeps for the step limit and the time series were 3 % of a pour).
+// Like kick_drift_place, it takes runs of four spheres at once in SIMD lanes (AVX2 where the
+// CPU has it), each lane in the scalar code's order; the sums stay body after body.
 MotionSums kick_sums(ParticleStore &store, PetscReal h, const Vec3 &gravity);
 // The rotational part alone, L += h T and omega from L (a coupling kicks the velocity itself).
 void kick_rotation(ParticleStore &store, PetscReal h);
@@ -46,8 +48,9 @@ void kick_drift(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscRea
 // and torque, consumed by the kick, are zeroed (ParticleStore::zero_forces), and the largest
 // squared displacement of an owned sphere from `reference` (the neighbour list's positions at
 // its build, indexed like the spheres; null: not wanted) is returned for the staleness test
-// (NeighborList::stale_after). Covered by the pour and impact cases (time series unchanged) and
-// tests/unit/dem_system_test.cpp.
+// (NeighborList::stale_after). Runs of four free single spheres go through SIMD lanes at once,
+// bit for bit the body-by-body path (tests/unit/dem_integrator_test.cpp). Covered by the pour
+// and impact cases (time series unchanged) and tests/unit/dem_system_test.cpp.
 PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
                            const Vec3 *reference);
 // An upper bound on how far any sphere of the owned bodies moves in the next drift(dt), from
