@@ -43,6 +43,7 @@ int MaterialTable::add(const Material &m, const PairProperties &defaults) {
     for (int b = 0; b < n; ++b) grown[a * (n + 1) + b] = pairs_[a * n + b];
   materials_.push_back(m);
   pairs_ = std::move(grown);
+  ++version_;
   for (int a = 0; a <= n; ++a) {
     derive(&pairs_[a * (n + 1) + n], a, n);
     pairs_[n * (n + 1) + a] = pairs_[a * (n + 1) + n];
@@ -55,6 +56,7 @@ void MaterialTable::set_pair(int a, int b, const PairProperties &p) {
   derive(&q, a, b);
   pairs_[a * size() + b] = q;
   pairs_[b * size() + a] = q;
+  ++version_;
 }
 
 int MaterialTable::index(const std::string &name) const {
@@ -75,6 +77,7 @@ PetscErrorCode MaterialTable::from_options(MPI_Comm comm) {
   PetscFunctionBeginUser;
   materials_.clear();
   pairs_.clear();
+  ++version_;
   PetscOptionsBegin(comm, "", "DEM materials", "");
   PetscCall(opt::string(PetscOptionsObject, "-dem_materials",
                         "Comma-separated material names; each has -dem_material_<name>_E, _nu, "

@@ -64,6 +64,9 @@ PetscErrorCode DemSystem::setup_from_options(MPI_Comm comm) {
 
 PetscErrorCode DemSystem::sort_bodies() {
   PetscFunctionBeginUser;
+  // The per-material minima of the step limit do not depend on the bodies' order (nor on the
+  // ghosts): still current after the re-ordering if they are now.
+  const bool limits_current = limit_layout_ == particles_.layout_version();
   particles_.clear_ghosts();
   const Bodies &b = particles_.bodies();
   sort_members_.resize(particles_.owned_bodies());
@@ -71,6 +74,7 @@ PetscErrorCode DemSystem::sort_bodies() {
   // Cells of the largest body's reach: bodies of one cell are contact candidates of each other.
   sort_grid_.build(b.position, sort_members_, 2.0 * particles_.max_bounding_radius() + skin());
   PetscCall(particles_.reorder_bodies(sort_grid_.items));
+  if (limits_current) limit_layout_ = particles_.layout_version();
   next_sort_build_ = neighbors_.builds() + sort_interval_;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -333,6 +337,18 @@ PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitIn
   min_radius_ = PETSC_MAX_REAL;
   for (int a = 0; a < nm; ++a) min_radius_ = std::min(min_radius_, rmin[a]);
   const PetscReal speed = std::max(reference_speed_, 2.0 * vmax + wall_speed);
+  // The same inputs give the same limit: the driver's stable_step and the check in step() ask
+  // of the same state, and the impact speed stays at its floor through slow stretches of a run
+  // (the bounds' powers and roots, twice a step, were 0.3 % of the 10,000-sphere pour's time).
+  std::vector<PetscReal> &inputs = limit_inputs_;
+  inputs.assign(reduce.begin(), reduce.begin() + 4 * nm);
+  inputs.push_back(speed);
+  inputs.push_back(static_cast<PetscReal>(materials_.version()));
+  for (const auto &w : walls_) inputs.push_back(w->material());
+  if (inputs == limit_key_) {
+    *info = limit_info_;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   // Spheres of material a against spheres of material c, or against a wall of material c.
   auto consider = [&](int a, int c, bool wall) {
     auto pair_of = [](PetscReal x, PetscReal y) { return x * y / (x + y); };
@@ -380,6 +396,8 @@ PetscErrorCode DemSystem::step_limit(PetscReal vmax, PetscReal room, StepLimitIn
     }
     for (const auto &w : walls_) consider(a, w->material(), true);
   }
+  limit_key_.swap(inputs);
+  limit_info_ = *info;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

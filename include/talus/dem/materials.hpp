@@ -18,6 +18,7 @@
 #pragma once
 #include <petscsys.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,11 +60,15 @@ class MaterialTable {
   int index(const std::string &name) const;
   const PairProperties &pair(int a, int b) const { return pairs_[a * size() + b]; }
   std::vector<std::string> names() const;
+  // Changes whenever a material or a pair is set, for what is derived from the table and kept
+  // (DemSystem's step limit).
+  std::uint64_t version() const { return version_; }
 
  private:
   void derive(PairProperties *p, int a, int b) const;
   std::vector<Material> materials_;
   std::vector<PairProperties> pairs_;  // size() x size(), symmetric
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace talus::dem

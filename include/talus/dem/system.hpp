@@ -216,6 +216,10 @@ class DemSystem {
   std::vector<std::vector<ContactMobility>> mobility_;
   std::uint64_t limit_layout_ = ~std::uint64_t(0);
   std::vector<PetscReal> limit_reduce_;
+  // The last limit step_limit worked out and what it was worked out from (limit_inputs_): the
+  // reduced minima, the impact speed, the material table's version and the walls' materials.
+  std::vector<PetscReal> limit_inputs_, limit_key_;
+  StepLimitInfo limit_info_;
   PetscLogEvent contact_event_ = -1, integrate_event_ = -1;
 };
 
