@@ -6,6 +6,12 @@
 #include <cstdint>
 #include <cstring>
 
+#include "talus/dem/lanes.hpp"
+
+// The sweeps run on packets (lanes.hpp), always inlined; GCC reports their ABI at the end of
+// the file, past any pop.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace talus::dem {
 
 namespace {
@@ -13,19 +19,12 @@ namespace {
 inline bool isotropic(const Vec3 &I) { return I.x() == I.y() && I.y() == I.z(); }
 
 // The free single spheres of a pour are swept four at a time (kick_drift_place, kick_sums) in
-// GCC's vector extensions: D4 holds one value of four bodies, or four of the twelve components
-// of four consecutive rows of a Vec3 column. The functions that sweep are cloned for AVX2 and
-// for the baseline (SSE2 pairs), chosen at run time; neither clone has FMA, and every lane
-// does the scalar code's operations in its order, so both are bit for bit the scalar path.
-using D4 = double __attribute__((vector_size(32)));
+// the packets of lanes.hpp: D4 holds one value of four bodies, or four of the twelve components
+// of four consecutive rows of a Vec3 column. The sweeps run compiled for AVX2 or for the
+// baseline (SSE2 pairs), as lanes::packets() says; neither has FMA, and every lane does the
+// scalar code's operations in its order, so both are bit for bit the scalar path.
+using D4 = lanes::Packet4;
 using I4 = std::int64_t __attribute__((vector_size(32)));  // lane masks and shuffles
-// Every function that takes or returns a D4 is always inlined: no call passes one, so the ABI
-// difference GCC warns of (a D4 in AVX registers in one clone, not in the other) never arises.
-#pragma GCC diagnostic ignored "-Wpsabi"
-template <class T>
-struct Vec3Of {
-  T x, y, z;
-};
 template <class T>
 struct QuatOf {
   T x, y, z, w;
@@ -60,7 +59,7 @@ struct Rows {
           __builtin_shuffle(d, I4{2, 3, 3, 3})};
 }
 // The components of Rows one body a lane.
-[[gnu::always_inline]] inline Vec3Of<D4> lanes(const Rows &v) {
+[[gnu::always_inline]] inline lanes::Vector3<D4> per_body(const Rows &v) {
   const D4 &a = v.r0, &b = v.r1, &c = v.r2;
   return {__builtin_shuffle(__builtin_shuffle(a, b, I4{0, 3, 6, 5}), c, I4{0, 1, 2, 5}),
           __builtin_shuffle(__builtin_shuffle(a, b, I4{1, 4, 7, 7}), c, I4{0, 1, 2, 6}),
@@ -85,13 +84,9 @@ struct Rows {
 [[gnu::always_inline]] inline bool all(const I4 &m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
 [[gnu::always_inline]] inline D4 max_lanes(const D4 &a, const D4 &b) { return a < b ? b : a; }  // std::max's
 
-// Eigen's orders of the sums, so that lanes round as Eigen's scalar code does: |v|^2 and
-// a . b from x to z, |q|^2 as (x^2 + z^2) + (y^2 + w^2) and the product of two quaternions
-// as its SSE2 code (Eigen/src/Geometry/arch/Geometry_SIMD.h) forms it.
-template <class T>
-[[gnu::always_inline]] inline T squared_norm(const Vec3Of<T> &a) {
-  return a.x * a.x + a.y * a.y + a.z * a.z;
-}
+// Eigen's orders of the sums, so that lanes round as Eigen's scalar code does (lanes::Vector3
+// for 3-vectors): |q|^2 as (x^2 + z^2) + (y^2 + w^2) and the product of two quaternions as its
+// SSE2 code (Eigen/src/Geometry/arch/Geometry_SIMD.h) forms it.
 template <class T>
 [[gnu::always_inline]] inline T squared_norm(const QuatOf<T> &q) {
   return (q.x * q.x + q.z * q.z) + (q.y * q.y + q.w * q.w);
@@ -107,7 +102,7 @@ template <class T>
 // angle x are exact to rounding (the first omitted terms are below 1e-20 for x < 0.01), so
 // the common case needs no sincos: small_rotation, for x2 < 1e-4.
 template <class T>
-[[gnu::always_inline]] inline QuatOf<T> small_rotation(const Vec3Of<T> &angle, const T &x2) {
+[[gnu::always_inline]] inline QuatOf<T> small_rotation(const lanes::Vector3<T> &angle, const T &x2) {
   // Products with the reciprocals: a division by a constant stays a (slow) division.
   const T c = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12) * (1.0 - x2 * (1.0 / 30) * (1.0 - x2 * (1.0 / 56))));
   const T sinc = 1.0 - x2 * (1.0 / 6) * (1.0 - x2 * (1.0 / 20) * (1.0 - x2 * (1.0 / 42)));
@@ -120,7 +115,7 @@ template <class T>
     const PetscReal a = std::sqrt(4.0 * x2);
     return Quat(Eigen::AngleAxisd(a, angle / a));
   }
-  const QuatOf<PetscReal> r = small_rotation(Vec3Of<PetscReal>{angle.x(), angle.y(), angle.z()}, x2);
+  const QuatOf<PetscReal> r = small_rotation(lanes::Vector3<PetscReal>{angle.x(), angle.y(), angle.z()}, x2);
   return Quat(r.w, r.x, r.y, r.z);
 }
 
@@ -288,8 +283,8 @@ struct MotionAccumulator {
   }
   // add for bodies i..i+3 in Rows; the energy and momentum still summed body after body.
   [[gnu::always_inline]] void add4(const D4 &m, const KickedRows &k) {
-    const Vec3Of<D4> spin = lanes(k.L * k.omega);
-    const D4 s = squared_norm(lanes(k.v)), terms = energy(m, s, spin.x + spin.y + spin.z);
+    const lanes::Vector3<D4> spin = per_body(k.L * k.omega);
+    const D4 s = per_body(k.v).squared_norm(), terms = energy(m, s, spin.x + spin.y + spin.z);
     v2_lanes = max_lanes(v2_lanes, s);
     e += terms[0], e += terms[1], e += terms[2], e += terms[3];
     const Rows mv = spread(m) * k.v;
@@ -326,8 +321,11 @@ void kick(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
   kick_each(store, h, gravity, [](const BodyRows &, PetscInt) {});
 }
 
-[[gnu::target_clones("avx2", "default")]] MotionSums kick_sums(ParticleStore &store, PetscReal h,
-                                                                const Vec3 &gravity) {
+namespace {
+
+// kick_sums in D4 packets, always inlined into the AVX2 and the baseline function.
+[[gnu::always_inline]] inline MotionSums kick_sums_in_packets(ParticleStore &store, PetscReal h,
+                                                              const Vec3 &gravity) {
   const BodyRows b(store);
   const Vec3 g = gravity;
   const Rows g4 = gravity_rows(g);
@@ -345,6 +343,16 @@ void kick(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
     ++i;
   }
   return sum.sums();
+}
+[[gnu::target("avx2")]] MotionSums kick_sums_avx2(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
+  return kick_sums_in_packets(store, h, gravity);
+}
+
+}  // namespace
+
+MotionSums kick_sums(ParticleStore &store, PetscReal h, const Vec3 &gravity) {
+  if (lanes::packets() == lanes::Packets::kAvx2) return kick_sums_avx2(store, h, gravity);
+  return kick_sums_in_packets(store, h, gravity);
 }
 
 MotionSums motion_sums(const Bodies &b, PetscInt owned) {
@@ -401,11 +409,10 @@ namespace {
     for (PetscInt k = s; k < end; ++k) *moved2 = std::max(*moved2, (sphere[k] - reference[k]).squaredNorm());
 }
 
-}  // namespace
-
-[[gnu::target_clones("avx2", "default")]] PetscReal kick_drift_place(ParticleStore &store, PetscReal h,
-                                                                      const Vec3 &gravity, PetscReal dt,
-                                                                      const Vec3 *reference) {
+// kick_drift_place in D4 packets, always inlined into the AVX2 and the baseline function.
+[[gnu::always_inline]] inline PetscReal kick_drift_place_in_packets(ParticleStore &store, PetscReal h,
+                                                                    const Vec3 &gravity, PetscReal dt,
+                                                                    const Vec3 *reference) {
   Bodies &bodies = store.bodies();
   const BodyRows b(store);
   const Vec3 g = gravity;
@@ -452,8 +459,8 @@ namespace {
     const Rows x = Rows::load(b.position + i) + dt * k.v;
     // rotate_isotropic in lanes; a sphere turning too far for the series, or one whose
     // orientation is far from unit, sends all four to the scalar path (nothing is written yet).
-    const Vec3Of<D4> a = lanes(k.L * spread(dt / I));
-    const D4 a2 = squared_norm(a), x2 = 0.25 * a2;
+    const lanes::Vector3<D4> a = per_body(k.L * spread(dt / I));
+    const D4 a2 = a.squared_norm(), x2 = 0.25 * a2;
     const QuatOf<D4> q = load_quats(b.orientation + i);
     const QuatOf<D4> r = product(small_rotation(a, x2), q);
     const D4 n2 = squared_norm(r);
@@ -471,12 +478,24 @@ namespace {
     x.store(sphere + s);
     const Rows zero = {};
     zero.store(force + i), zero.store(torque + i);
-    if (reference) moved2_lanes = max_lanes(moved2_lanes, squared_norm(lanes(x - Rows::load(reference + s))));
+    if (reference) moved2_lanes = max_lanes(moved2_lanes, per_body(x - Rows::load(reference + s)).squared_norm());
     i += 4;
   }
   for (const PetscReal m : {moved2_lanes[0], moved2_lanes[1], moved2_lanes[2], moved2_lanes[3]})
     moved2 = std::max(moved2, m);
   return moved2;
+}
+[[gnu::target("avx2")]] PetscReal kick_drift_place_avx2(ParticleStore &store, PetscReal h, const Vec3 &gravity,
+                                                        PetscReal dt, const Vec3 *reference) {
+  return kick_drift_place_in_packets(store, h, gravity, dt, reference);
+}
+
+}  // namespace
+
+PetscReal kick_drift_place(ParticleStore &store, PetscReal h, const Vec3 &gravity, PetscReal dt,
+                           const Vec3 *reference) {
+  if (lanes::packets() == lanes::Packets::kAvx2) return kick_drift_place_avx2(store, h, gravity, dt, reference);
+  return kick_drift_place_in_packets(store, h, gravity, dt, reference);
 }
 
 PetscReal drift_bound(const ParticleStore &store, PetscReal dt) {

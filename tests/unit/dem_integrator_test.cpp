@@ -10,6 +10,7 @@
 #include <random>
 
 #include "talus/dem/integrator.hpp"
+#include "talus/dem/lanes.hpp"
 
 using namespace talus::dem;
 
@@ -91,70 +92,76 @@ bool same_bits(const Column &a, const Column &b) {
 }
 }  // namespace
 
-// kick_drift_place and kick_sums take free single spheres four at a time; among them here two
-// frozen bodies, a sphere spinning too fast for the rotation's series and one whose orientation
-// is off unit, which send their four to the body-by-body path, and a tail of three.
+// kick_drift_place and kick_sums take free single spheres four at a time, in AVX2 or in SSE2
+// code; among them here two frozen bodies, a sphere spinning too fast for the rotation's series
+// and one whose orientation is off unit, which send their four to the body-by-body path, and a
+// tail of three.
 TEST(DemIntegrator, FourAtATimeIsBitForBitBodyByBody) {
-  ParticleStore a;
-  std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> u(-1, 1);
-  auto vector = [&](std::mt19937_64 &r, double scale) {
-    const double x = u(r), y = u(r), z = u(r);
-    return Vec3(scale * x, scale * y, scale * z);
-  };
-  for (int k = 0; k < 26; ++k) {
-    NewBody nb;
-    nb.id = k;
-    nb.diameter = 0.01 * (1 + 0.5 * u(random));
-    nb.density = 2650;
-    nb.flags = k == 5 || k == 14 ? kFrozen : 0;
-    nb.position = vector(random, 0.1);
-    nb.velocity = vector(random, 1.0);
-    nb.orientation = Quat(Eigen::AngleAxisd(3 * u(random), vector(random, 1.0).normalized()));
-    nb.angular_velocity = vector(random, k == 9 ? 3000.0 : 100.0);  // 3000 rad/s: 0.15 rad a step
-    ASSERT_EQ(a.add_body(nb), 0);
+  const lanes::Packets native = lanes::packets();
+  for (const lanes::Packets packets : {lanes::Packets::kSse2, native}) {
+    lanes::packets() = packets;
+    ParticleStore a;
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    auto vector = [&](std::mt19937_64 &r, double scale) {
+      const double x = u(r), y = u(r), z = u(r);
+      return Vec3(scale * x, scale * y, scale * z);
+    };
+    for (int k = 0; k < 26; ++k) {
+      NewBody nb;
+      nb.id = k;
+      nb.diameter = 0.01 * (1 + 0.5 * u(random));
+      nb.density = 2650;
+      nb.flags = k == 5 || k == 14 ? kFrozen : 0;
+      nb.position = vector(random, 0.1);
+      nb.velocity = vector(random, 1.0);
+      nb.orientation = Quat(Eigen::AngleAxisd(3 * u(random), vector(random, 1.0).normalized()));
+      nb.angular_velocity = vector(random, k == 9 ? 3000.0 : 100.0);  // 3000 rad/s: 0.15 rad a step
+      ASSERT_EQ(a.add_body(nb), 0);
+    }
+    Bodies &bodies = a.bodies();
+    bodies.orientation[17].coeffs() *= 1.001;
+    auto push = [&](ParticleStore *store) {
+      std::mt19937_64 r(11);
+      for (PetscInt i = 0; i < store->owned_bodies(); ++i)
+        store->bodies().force[i] = vector(r, 1e-3), store->bodies().torque[i] = vector(r, 1e-8);
+    };
+    push(&a);
+    ParticleStore b = a;
+    std::vector<Vec3> reference = a.spheres().position;
+    for (Vec3 &r : reference) r += vector(random, 1e-4);
+    const Vec3 g(0.1, -0.2, -9.81);
+    const double h = 2.5e-5, dt = 5e-5;
+
+    const double moved2 = kick_drift_place(a, h, g, dt, reference.data());
+    kick_drift(b, h, g, dt);
+    b.update_owned_spheres();
+    b.zero_forces();
+    double expected = 0;
+    for (PetscInt s = 0; s < b.owned_spheres(); ++s)
+      expected = std::max(expected, (b.spheres().position[s] - reference[s]).squaredNorm());
+    EXPECT_EQ(moved2, expected);
+    const Bodies &other = b.bodies();
+    EXPECT_TRUE(same_bits(bodies.position, other.position));
+    EXPECT_TRUE(same_bits(bodies.velocity, other.velocity));
+    EXPECT_TRUE(same_bits(bodies.orientation, other.orientation));
+    EXPECT_TRUE(same_bits(bodies.angular_momentum, other.angular_momentum));
+    EXPECT_TRUE(same_bits(bodies.angular_velocity, other.angular_velocity));
+    EXPECT_TRUE(same_bits(bodies.force, other.force));
+    EXPECT_TRUE(same_bits(bodies.torque, other.torque));
+    EXPECT_TRUE(same_bits(a.spheres().position, b.spheres().position));
+
+    push(&a);
+    push(&b);
+    const MotionSums sums = kick_sums(a, h, g);
+    kick(b, h, g);
+    const MotionSums expected_sums = motion_sums(b.bodies(), b.owned_bodies());
+    EXPECT_EQ(sums.max_speed2, expected_sums.max_speed2);
+    EXPECT_EQ(sums.kinetic_energy, expected_sums.kinetic_energy);
+    EXPECT_TRUE(same_bits(std::vector<Vec3>{sums.momentum}, std::vector<Vec3>{expected_sums.momentum}));
+    EXPECT_TRUE(same_bits(bodies.velocity, other.velocity));
+    EXPECT_TRUE(same_bits(bodies.angular_momentum, other.angular_momentum));
+    EXPECT_TRUE(same_bits(bodies.angular_velocity, other.angular_velocity));
   }
-  Bodies &bodies = a.bodies();
-  bodies.orientation[17].coeffs() *= 1.001;
-  auto push = [&](ParticleStore *store) {
-    std::mt19937_64 r(11);
-    for (PetscInt i = 0; i < store->owned_bodies(); ++i)
-      store->bodies().force[i] = vector(r, 1e-3), store->bodies().torque[i] = vector(r, 1e-8);
-  };
-  push(&a);
-  ParticleStore b = a;
-  std::vector<Vec3> reference = a.spheres().position;
-  for (Vec3 &r : reference) r += vector(random, 1e-4);
-  const Vec3 g(0.1, -0.2, -9.81);
-  const double h = 2.5e-5, dt = 5e-5;
-
-  const double moved2 = kick_drift_place(a, h, g, dt, reference.data());
-  kick_drift(b, h, g, dt);
-  b.update_owned_spheres();
-  b.zero_forces();
-  double expected = 0;
-  for (PetscInt s = 0; s < b.owned_spheres(); ++s)
-    expected = std::max(expected, (b.spheres().position[s] - reference[s]).squaredNorm());
-  EXPECT_EQ(moved2, expected);
-  const Bodies &other = b.bodies();
-  EXPECT_TRUE(same_bits(bodies.position, other.position));
-  EXPECT_TRUE(same_bits(bodies.velocity, other.velocity));
-  EXPECT_TRUE(same_bits(bodies.orientation, other.orientation));
-  EXPECT_TRUE(same_bits(bodies.angular_momentum, other.angular_momentum));
-  EXPECT_TRUE(same_bits(bodies.angular_velocity, other.angular_velocity));
-  EXPECT_TRUE(same_bits(bodies.force, other.force));
-  EXPECT_TRUE(same_bits(bodies.torque, other.torque));
-  EXPECT_TRUE(same_bits(a.spheres().position, b.spheres().position));
-
-  push(&a);
-  push(&b);
-  const MotionSums sums = kick_sums(a, h, g);
-  kick(b, h, g);
-  const MotionSums expected_sums = motion_sums(b.bodies(), b.owned_bodies());
-  EXPECT_EQ(sums.max_speed2, expected_sums.max_speed2);
-  EXPECT_EQ(sums.kinetic_energy, expected_sums.kinetic_energy);
-  EXPECT_TRUE(same_bits(std::vector<Vec3>{sums.momentum}, std::vector<Vec3>{expected_sums.momentum}));
-  EXPECT_TRUE(same_bits(bodies.velocity, other.velocity));
-  EXPECT_TRUE(same_bits(bodies.angular_momentum, other.angular_momentum));
-  EXPECT_TRUE(same_bits(bodies.angular_velocity, other.angular_velocity));
+  lanes::packets() = native;
 }
