@@ -206,14 +206,21 @@ struct ContactLanes {
   alignas(32) Column normal[3], velocity[3], tangential[3], force[3];
   alignas(32) Column overlap, effective_radius, effective_mass, normal_force;
   alignas(32) typename Law::template Pair<Column> constants;
+  // With one material every contact has the same constants: the packets broadcast these and
+  // `constants` stays unfilled (10k pour: no material-pair lookup and five stores less per
+  // contact).
+  bool shared = false;
+  typename Law::template Pair<PetscReal> shared_constants{};
 
-  [[gnu::always_inline]] void set(std::size_t l, const ContactGeometry &c, const Vec3 &xi,
-                                  typename Law::template Pair<PetscReal> &pair) {
+  [[gnu::always_inline]] void set(std::size_t l, const ContactGeometry &c, const Vec3 &xi) {
     for (int a = 0; a < 3; ++a)
       normal[a][l] = c.normal[a], velocity[a][l] = c.velocity[a], tangential[a][l] = xi[a];
     overlap[l] = c.overlap;
     effective_radius[l] = c.effective_radius;
     effective_mass[l] = c.effective_mass;
+  }
+  [[gnu::always_inline]] void set_constants(std::size_t l,
+                                            typename Law::template Pair<PetscReal> &pair) {
     zip_fields(constants.fields(), pair.fields(), [l](Column &to, PetscReal from) { to[l] = from; });
   }
   static Vec3 vector(const Column (&c)[3], std::size_t l) { return {c[0][l], c[1][l], c[2][l]}; }
@@ -226,8 +233,9 @@ struct ContactLanes {
                         &velocity[2], &tangential[0], &tangential[1], &tangential[2], &overlap,
                         &effective_radius, &effective_mass})
         (*c)[l] = (*c)[n - 1];
-      zip_fields(constants.fields(), constants.fields(),
-                 [l, n](Column &to, const Column &from) { to[l] = from[n - 1]; });
+      if (!shared)
+        zip_fields(constants.fields(), constants.fields(),
+                   [l, n](Column &to, const Column &from) { to[l] = from[n - 1]; });
     }
 #if defined(__x86_64__)
     if (lanes::packets() == lanes::Packets::kAvx2) return evaluate_avx2(law, n, dt);
@@ -246,15 +254,21 @@ struct ContactLanes {
   template <class P>
   [[gnu::always_inline]] void evaluate_packets(const Law &law, std::size_t n, PetscReal dt) {
     using lanes::load, lanes::store;
+    typename Law::template Pair<P> broadcast;
+    zip_fields(broadcast.fields(), shared_constants.fields(),
+               [](P &to, PetscReal from) __attribute__((always_inline)) {
+                 to = lanes::broadcast<P>(from);
+               });
     for (std::size_t l = 0; l < n; l += lanes::kWidth<P>) {
       auto vector = [l](const Column(&c)[3]) __attribute__((always_inline)) {
         return lanes::Vector3<P>{load<P>(&c[0][l]), load<P>(&c[1][l]), load<P>(&c[2][l])};
       };
-      typename Law::template Pair<P> pair;
-      zip_fields(pair.fields(), constants.fields(),
-                 [l](P &to, const Column &from) __attribute__((always_inline)) {
-                   to = load<P>(&from[l]);
-                 });
+      typename Law::template Pair<P> pair = broadcast;
+      if (!shared)
+        zip_fields(pair.fields(), constants.fields(),
+                   [l](P &to, const Column &from) __attribute__((always_inline)) {
+                     to = load<P>(&from[l]);
+                   });
       lanes::Vector3<P> xi = vector(tangential);
       const ContactOutput<P> out = law.evaluate(
           pair,
@@ -308,6 +322,8 @@ struct ContactPass {
     using Lanes = ContactLanes<Law>;
     ContactGeometry geometry[Lanes::kSize];
     Lanes lanes;
+    lanes.shared = materials.size() == 1;
+    if (lanes.shared) lanes.shared_constants = law.prepare(materials.pair(0, 0));
     for (std::size_t k0 = 0; k0 < npairs; k0 += kFusedChunk) {
       const std::size_t k1 = std::min(npairs, k0 + kFusedChunk);
       std::size_t n = 0;
@@ -328,8 +344,10 @@ struct ContactPass {
           const std::size_t k = touching[m].k;
           const PetscInt i = first[k], j = second[k];
           columns.pair_geometry(k, i, j, touching[m].d, touching[m].dist2, &geometry[m - m0]);
-          lanes.set(m - m0, geometry[m - m0], pair_tangential[k],
-                    pair_constants(materials.pair(columns.material[i], columns.material[j])));
+          lanes.set(m - m0, geometry[m - m0], pair_tangential[k]);
+          if (!lanes.shared)
+            lanes.set_constants(
+                m - m0, pair_constants(materials.pair(columns.material[i], columns.material[j])));
         }
         lanes.evaluate(law, m1 - m0, dt);
         for (std::size_t m = m0; m < m1; ++m) {
