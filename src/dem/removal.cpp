@@ -8,6 +8,11 @@
 
 #include "talus/core/log.hpp"
 #include "talus/core/options.hpp"
+#include "talus/dem/lanes.hpp"
+
+// The lost-body test runs on packets (lanes.hpp), always inlined; GCC reports their ABI at the
+// end of the file, past any pop.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace talus::dem {
 
@@ -105,6 +110,48 @@ PetscErrorCode Removal::restore(std::span<const PetscReal> c, std::span<const Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+namespace {
+
+// Whether the `count` centres at x are all inside `domain` and finite: from the bounding box of
+// the centres and the sum of their coordinates, which a non-finite centre makes non-finite (min
+// and max may skip a NaN; a sum of finite centres overflows only far outside the domain, in any
+// order). No test per body, and four centres at a time: the column read as coordinates
+// x y z x y z ... in three packets of four, whose lanes hold (x, y, z, x), (y, z, x, y),
+// (z, x, y, z). 7.5 instructions a body in pairs of SSE2 registers, the 19 of one Vec3 at a
+// time before that (Removal::step 3.1 % of the instructions of a 1000-sphere pour; callgrind).
+[[gnu::always_inline]] inline bool centres_inside_in_packets(const Box &domain, const Vec3 *x, PetscInt count) {
+  using P = lanes::Packet4;
+  if (count == 0) return true;
+  const PetscReal *c = x->data();
+  const PetscInt whole = count - count % 4;
+  const P big = lanes::broadcast<P>(PETSC_MAX_REAL);
+  P lo0 = big, lo1 = big, lo2 = big, hi0 = -big, hi1 = -big, hi2 = -big, sum = lanes::broadcast<P>(0.0);
+  for (PetscInt k = 0; k < 3 * whole; k += 12) {
+    const P a = lanes::load<P>(c + k), d = lanes::load<P>(c + k + 4), e = lanes::load<P>(c + k + 8);
+    lo0 = a < lo0 ? a : lo0, lo1 = d < lo1 ? d : lo1, lo2 = e < lo2 ? e : lo2;
+    hi0 = a > hi0 ? a : hi0, hi1 = d > hi1 ? d : hi1, hi2 = e > hi2 ? e : hi2;
+    sum += a + d + e;
+  }
+  const auto min4 = [](PetscReal p, PetscReal q, PetscReal r, PetscReal s) { return std::min({p, q, r, s}); };
+  const auto max4 = [](PetscReal p, PetscReal q, PetscReal r, PetscReal s) { return std::max({p, q, r, s}); };
+  Vec3 low(min4(lo0[0], lo0[3], lo1[2], lo2[1]), min4(lo0[1], lo1[0], lo1[3], lo2[2]),
+           min4(lo0[2], lo1[1], lo2[0], lo2[3]));
+  Vec3 high(max4(hi0[0], hi0[3], hi1[2], hi2[1]), max4(hi0[1], hi1[0], hi1[3], hi2[2]),
+            max4(hi0[2], hi1[1], hi2[0], hi2[3]));
+  PetscReal total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (PetscInt i = whole; i < count; ++i) low = low.cwiseMin(x[i]), high = high.cwiseMax(x[i]), total += x[i].sum();
+  return std::isfinite(total) && domain.contains(low) && domain.contains(high);
+}
+[[gnu::target("avx2")]] bool centres_inside_avx2(const Box &domain, const Vec3 *x, PetscInt count) {
+  return centres_inside_in_packets(domain, x, count);
+}
+bool centres_inside(const Box &domain, const Vec3 *x, PetscInt count) {
+  if (lanes::packets() == lanes::Packets::kAvx2) return centres_inside_avx2(domain, x, count);
+  return centres_inside_in_packets(domain, x, count);
+}
+
+}  // namespace
+
 PetscErrorCode Removal::step(ParticleStore *store, PetscReal t) {
   static PetscLogEvent event = -1;
   PetscFunctionBeginUser;
@@ -112,38 +159,8 @@ PetscErrorCode Removal::step(ParticleStore *store, PetscReal t) {
   PetscCall(PetscLogEventBegin(event, 0, 0, 0, 0));
   const auto &b = store->bodies();
   doomed_.clear();
-  // Without outlets the loop below only looks for a lost body: whether there is one follows
-  // from the bounding box of the centres and the sum of their coordinates, which a non-finite
-  // centre makes non-finite (min and max may skip a NaN; a sum of finite centres overflows only
-  // far outside the domain, in any order). No test per body, and two centres at a time: the
-  // column read as coordinates x y z x y z in three registers of two, whose lanes hold
-  // (x, y), (z, x), (y, z). 7.5 instructions a body, the 19 of one Vec3 at a time before
-  // (Removal::step 3.1 % of the instructions of a 1000-sphere pour; callgrind).
-  bool all_inside = outlets_.empty();
-  if (all_inside && store->owned_bodies() > 0) {
-    using Two = Eigen::Array2d;
-    const PetscReal *x = b.position.data()->data();
-    const PetscInt n = 3 * store->owned_bodies(), pairs = n - n % 6;
-    const Two big = Two::Constant(PETSC_MAX_REAL);
-    Two lo0 = big, lo1 = big, lo2 = big, hi0 = -big, hi1 = -big, hi2 = -big;
-    Two sum0 = Two::Zero(), sum1 = sum0, sum2 = sum0;
-    for (PetscInt k = 0; k < pairs; k += 6) {
-      const Two a = Eigen::Map<const Two>(x + k), c = Eigen::Map<const Two>(x + k + 2),
-                e = Eigen::Map<const Two>(x + k + 4);
-      // a.min(lo) rather than lo.min(a): SSE's operand order, no register copies.
-      lo0 = a.min(lo0), lo1 = c.min(lo1), lo2 = e.min(lo2);
-      hi0 = a.max(hi0), hi1 = c.max(hi1), hi2 = e.max(hi2);
-      sum0 += a, sum1 += c, sum2 += e;
-    }
-    Vec3 low(std::min(lo0[0], lo1[1]), std::min(lo0[1], lo2[0]), std::min(lo1[0], lo2[1]));
-    Vec3 high(std::max(hi0[0], hi1[1]), std::max(hi0[1], hi2[0]), std::max(hi1[0], hi2[1]));
-    PetscReal sum = (sum0 + sum1 + sum2).sum();
-    if (pairs < n) {  // an odd count: the last centre
-      const Vec3 &last = b.position[store->owned_bodies() - 1];
-      low = low.cwiseMin(last), high = high.cwiseMax(last), sum += last.sum();
-    }
-    all_inside = std::isfinite(sum) && domain_.contains(low) && domain_.contains(high);
-  }
+  // Without outlets the loop below only looks for a lost body (centres_inside).
+  const bool all_inside = outlets_.empty() && centres_inside(domain_, b.position.data(), store->owned_bodies());
   for (PetscInt i = 0; !all_inside && i < store->owned_bodies(); ++i) {
     const Vec3 &x = b.position[i];
     bool out = false;

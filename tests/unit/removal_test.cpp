@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "talus/dem/lanes.hpp"
 #include "talus/dem/removal.hpp"
 #include "test_support.hpp"
 
@@ -83,23 +84,31 @@ TEST(Removal, BodyLeavingElsewhereIsAnErrorAndCountsAreChecked) {
             PETSC_ERR_PLIB);
 }
 
-// Without outlets Removal::step bounds two centres at a time: a lost body is found in either
-// half of a pair and in the odd last place, outside the domain or with a non-finite centre.
+// Without outlets Removal::step bounds four centres at a time: a lost body is found in any place
+// of a packet and in the tail, outside the domain along any axis or with a non-finite centre, in
+// the SSE2 and the AVX2 code.
 TEST(Removal, LostBodyIsFoundWhereverItSits) {
   talus::dem::SizeDistribution sizes;
   ASSERT_EQ(sizes.set(PETSC_COMM_WORLD, {0.01}, {1.0}), 0);
-  const Vec3 lost[] = {Vec3(0.5, 1.2, 0.5), Vec3(-0.1, 0.5, 0.5), Vec3(0.5, 0.5, std::nan(""))};
-  for (int n = 1; n <= 5; ++n)
-    for (int k = -1; k < n; ++k)
-      for (const Vec3 &x : lost) {
-        talus::dem::Removal removal;
-        ASSERT_EQ(removal.setup(PETSC_COMM_WORLD, sizes, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, "unused"), 0);
-        talus::dem::ParticleStore store;
-        for (int i = 0; i < n; ++i) add(&store, i, 0, 0.01, i == k ? x : Vec3(0.1 + 0.2 * i, 0.5, 0.9 - 0.2 * i));
-        const PetscErrorCode expected = k < 0 ? PETSC_SUCCESS : PETSC_ERR_NOT_CONVERGED;
-        EXPECT_EQ(talus::test::quietly([&] { return removal.step(&store, 0.1); }), expected)
-            << n << " bodies, lost one " << k;
-      }
+  const Vec3 lost[] = {Vec3(0.5, 1.2, 0.5), Vec3(-0.1, 0.5, 0.5), Vec3(0.5, 0.5, 1.5),
+                       Vec3(0.5, 0.5, std::nan("")), Vec3(HUGE_VAL, 0.5, 0.5)};
+  const talus::dem::lanes::Packets native = talus::dem::lanes::packets();
+  for (const talus::dem::lanes::Packets packets : {talus::dem::lanes::Packets::kSse2, native}) {
+    talus::dem::lanes::packets() = packets;
+    for (int n = 1; n <= 9; ++n)
+      for (int k = -1; k < n; ++k)
+        for (const Vec3 &x : lost) {
+          talus::dem::Removal removal;
+          ASSERT_EQ(removal.setup(PETSC_COMM_WORLD, sizes, Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}, "unused"), 0);
+          talus::dem::ParticleStore store;
+          for (int i = 0; i < n; ++i)
+            add(&store, i, 0, 0.01, i == k ? x : Vec3(0.05 + 0.1 * i, 0.5, 0.95 - 0.1 * i));
+          const PetscErrorCode expected = k < 0 ? PETSC_SUCCESS : PETSC_ERR_NOT_CONVERGED;
+          EXPECT_EQ(talus::test::quietly([&] { return removal.step(&store, 0.1); }), expected)
+              << n << " bodies, lost one " << k;
+        }
+  }
+  talus::dem::lanes::packets() = native;
 }
 
 TEST(Removal, BadOutletBoxes) {
