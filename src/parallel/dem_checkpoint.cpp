@@ -12,7 +12,7 @@ namespace talus::parallel {
 
 std::string grading_signature(const dem::Insertion &insertion) {
   std::string text = "grading";
-  char number[32];
+  char number[64];  // two %.17g of at most 24 characters each
   const auto &sizes = insertion.sizes();
   for (std::size_t k = 0; k < sizes.size(); ++k) {
     std::snprintf(number, sizeof number, " %.17g:%.17g", (double)sizes.diameters[k],

@@ -233,7 +233,7 @@ void run(MPI_Comm comm, bool keep_owned_only, bool clumps, Result *res) {
     const PetscInt first = clumps ? bodies.first_sphere[q] : static_cast<PetscInt>(q);
     const PetscInt last = clumps ? first + bodies.sphere_count[q] : first + 1;
     Vec3 pressure = Vec3::Zero();
-    for (PetscInt p = first; p < last; ++p) pressure += f_pres[p];
+    for (PetscInt s = first; s < last; ++s) pressure += f_pres[s];
     const PetscReal mass = clumps ? bodies.mass[q] : m[q];
     const Vec3 drag = mass * (velocity[q] - v0[q]) - (pressure + mass * g) * dt_f;
     for (int c = 0; c < 3; ++c) local[c] += drag[c];

@@ -96,7 +96,9 @@ TEST(RestartCheck, OtherRanks) {
     ASSERT_EQ(ref_step[r], step[k]);
     // Adaptive steps follow the largest speed, which differs by rounding.
     EXPECT_NEAR(run.at("t")[k], ref.at("t")[r], 1e-9 * ref.at("t")[r]) << "at step " << step[k];
-    if (ref.count("bodies")) ASSERT_EQ(run.at("bodies")[k], ref.at("bodies")[r]) << "at step " << step[k];
+    if (ref.count("bodies")) {
+      ASSERT_EQ(run.at("bodies")[k], ref.at("bodies")[r]) << "at step " << step[k];
+    }
     for (const char *c : {"kinetic_energy", "particle_ke", "fluid_force_x", "fluid_force_y", "fluid_force_z"}) {
       if (!ref.count(c)) continue;
       // Force components relative to the largest of them, energies to themselves.

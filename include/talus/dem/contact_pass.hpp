@@ -335,8 +335,12 @@ struct ContactPass {
         // Rare and so predictable: a contact that has just opened. `&` of the bool and the flag
         // bit (kLive is bit 0), not `&&`: a branch on `touch` alone would be mispredicted about
         // every other candidate. Not `(... & kLive) != 0` either: with it, GCC 12's code ran the
-        // 10,000-sphere pour 7 % slower (CPU 13.8 against 12.9 s, A/B).
+        // 10,000-sphere pour 7 % slower (CPU 13.8 against 12.9 s, A/B). So -Wparentheses,
+        // which asks for one of those, is off for this line.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wparentheses"
         if (!touch & (pair_flags[k] & NeighborList::HistoryColumns::kLive)) pairs.clear(k);
+#pragma GCC diagnostic pop
       }
       for (std::size_t m0 = 0; m0 < n; m0 += Lanes::kSize) {
         const std::size_t m1 = std::min(n, m0 + Lanes::kSize);
