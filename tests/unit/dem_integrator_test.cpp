@@ -97,9 +97,7 @@ bool same_bits(const Column &a, const Column &b) {
 // and one whose orientation is off unit, which send their four to the body-by-body path, and a
 // tail of three.
 TEST(DemIntegrator, FourAtATimeIsBitForBitBodyByBody) {
-  const lanes::Packets native = lanes::packets();
-  for (const lanes::Packets packets : {lanes::Packets::kSse2, native}) {
-    lanes::packets() = packets;
+  lanes::for_each_packet_width([&](int) {
     ParticleStore a;
     std::mt19937_64 random(7);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -162,6 +160,5 @@ TEST(DemIntegrator, FourAtATimeIsBitForBitBodyByBody) {
     EXPECT_TRUE(same_bits(bodies.velocity, other.velocity));
     EXPECT_TRUE(same_bits(bodies.angular_momentum, other.angular_momentum));
     EXPECT_TRUE(same_bits(bodies.angular_velocity, other.angular_velocity));
-  }
-  lanes::packets() = native;
+  });
 }

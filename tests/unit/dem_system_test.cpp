@@ -294,22 +294,18 @@ TEST(DemSystem, FusedContactPassMatchesBatch) {
       out->w[b.id[i]] = b.angular_velocity[i];
     }
   };
-  const lanes::Packets native = lanes::packets();
-  for (const lanes::Packets packets : {lanes::Packets::kSse2, native}) {
-    lanes::packets() = packets;
+  lanes::for_each_packet_width([&](int width) {
     for (const std::string law : {"hertz_mindlin", "linear_spring_dashpot"}) {
       State fused, batch;
       run(law, "none", &fused);
       run(law, "linear", &batch);
-      const int width = packets == lanes::Packets::kAvx2 ? 4 : 2;
       for (int i = 0; i < 48; ++i) {
         EXPECT_EQ(fused.x[i], batch.x[i]) << law << " width " << width << " body " << i;
         EXPECT_EQ(fused.v[i], batch.v[i]) << law << " width " << width << " body " << i;
         EXPECT_EQ(fused.w[i], batch.w[i]) << law << " width " << width << " body " << i;
       }
     }
-  }
-  lanes::packets() = native;
+  });
 }
 
 TEST(DemSystem, StepAboveContactTimeIsRefusedWithTheOverride) {

@@ -92,9 +92,7 @@ TEST(Removal, LostBodyIsFoundWhereverItSits) {
   ASSERT_EQ(sizes.set(PETSC_COMM_WORLD, {0.01}, {1.0}), 0);
   const Vec3 lost[] = {Vec3(0.5, 1.2, 0.5), Vec3(-0.1, 0.5, 0.5), Vec3(0.5, 0.5, 1.5),
                        Vec3(0.5, 0.5, std::nan("")), Vec3(HUGE_VAL, 0.5, 0.5)};
-  const talus::dem::lanes::Packets native = talus::dem::lanes::packets();
-  for (const talus::dem::lanes::Packets packets : {talus::dem::lanes::Packets::kSse2, native}) {
-    talus::dem::lanes::packets() = packets;
+  talus::dem::lanes::for_each_packet_width([&](int) {
     for (int n = 1; n <= 9; ++n)
       for (int k = -1; k < n; ++k)
         for (const Vec3 &x : lost) {
@@ -107,8 +105,7 @@ TEST(Removal, LostBodyIsFoundWhereverItSits) {
           EXPECT_EQ(talus::test::quietly([&] { return removal.step(&store, 0.1); }), expected)
               << n << " bodies, lost one " << k;
         }
-  }
-  talus::dem::lanes::packets() = native;
+  });
 }
 
 TEST(Removal, BadOutletBoxes) {

@@ -18,6 +18,7 @@
 #pragma once
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <type_traits>
 
 namespace talus::dem::lanes {
@@ -29,6 +30,19 @@ typedef double Packet4 __attribute__((vector_size(32)));
 // x86-64 has). Tests set it to check both.
 enum class Packets { kSse2, kAvx2 };
 Packets &packets();
+// Runs f(width) with 2-wide packets and then with the CPU's own (4-wide where it has AVX2), and
+// gives the CPU's choice back however f leaves (a test's failed ASSERT).
+template <class F>
+void for_each_packet_width(F f) {
+  struct Restore {
+    Packets native = packets();
+    ~Restore() { packets() = native; }
+  } restore;
+  for (const Packets p : {Packets::kSse2, restore.native}) {
+    packets() = p;
+    f(p == Packets::kAvx2 ? 4 : 2);
+  }
+}
 
 // The 4-wide packet is passed in a ymm register only in AVX code; the functions that take or
 // return one are always inlined into it, so the ABI -Wpsabi warns about (in the laws too,
